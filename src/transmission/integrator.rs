@@ -11,8 +11,9 @@ use serde::{Deserialize, Serialize};
 
 /// A system of first-order ODEs with `N` states.
 pub trait OdeSystem<const N: usize> {
-    /// dy/dt at time `t`.
-    fn derivatives(&self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+    /// dy/dt at time `t`. `&mut self`: a system may keep a warm start between evaluations
+    /// (the hybrid contact solve starts from the previous active set).
+    fn derivatives(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
 }
 
 /// Why an integration stopped.
@@ -126,7 +127,7 @@ impl<const N: usize> Dopri5State<N> {
     /// Integrates to exactly `target`, with steps no longer than `max_step`.
     pub fn advance_to(
         &mut self,
-        system: &impl OdeSystem<N>,
+        system: &mut impl OdeSystem<N>,
         target: f64,
         max_step: f64,
         tolerances: &Tolerances<N>,
@@ -240,7 +241,7 @@ mod tests {
     }
 
     impl OdeSystem<2> for Oscillator {
-        fn derivatives(&self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        fn derivatives(&mut self, _t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
             dy[0] = y[1];
             dy[1] = -self.omega * self.omega * y[0];
         }
@@ -253,10 +254,10 @@ mod tests {
     /// x = cos ωt exactly; the global error follows the tolerance.
     #[test]
     fn harmonic_oscillator_against_closed_form() {
-        let system = Oscillator { omega: 2.0 * std::f64::consts::PI * 50.0 };
+        let mut system = Oscillator { omega: 2.0 * std::f64::consts::PI * 50.0 };
         for rtol in [1e-5, 1e-8] {
             let mut state = Dopri5State::new(0.0, [1.0, 0.0], 1e-5);
-            state.advance_to(&system, 0.1, 1.0, &tolerances(rtol)).unwrap();
+            state.advance_to(&mut system, 0.1, 1.0, &tolerances(rtol)).unwrap();
             assert_eq!(state.time, 0.1);
             let exact = (system.omega * 0.1).cos();
             // Five periods: the global error stays within a few hundred local tolerances.
@@ -271,13 +272,13 @@ mod tests {
     /// Landing on many communication points gives the same answer to the tolerance.
     #[test]
     fn communication_points_do_not_change_the_result() {
-        let system = Oscillator { omega: 100.0 };
+        let mut system = Oscillator { omega: 100.0 };
         let tol = tolerances(1e-9);
         let mut one = Dopri5State::new(0.0, [1.0, 0.0], 1e-4);
-        one.advance_to(&system, 0.2, 1.0, &tol).unwrap();
+        one.advance_to(&mut system, 0.2, 1.0, &tol).unwrap();
         let mut many = Dopri5State::new(0.0, [1.0, 0.0], 1e-4);
         for k in 1..=2000 {
-            many.advance_to(&system, 0.2 * k as f64 / 2000.0, 1.0, &tol).unwrap();
+            many.advance_to(&mut system, 0.2 * k as f64 / 2000.0, 1.0, &tol).unwrap();
         }
         assert!((one.solution[0] - many.solution[0]).abs() < 1e-7);
     }
@@ -286,13 +287,13 @@ mod tests {
     fn divergence_is_reported() {
         struct Blowup;
         impl OdeSystem<1> for Blowup {
-            fn derivatives(&self, _t: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
+            fn derivatives(&mut self, _t: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
                 dy[0] = y[0] * y[0];
             }
         }
         let tol = Tolerances { relative: 1e-6, absolute: [1e-9], relative_applies: [true] };
         let mut state = Dopri5State::new(0.0, [1.0], 1e-3);
         // y = 1/(1 − t) blows up at t = 1.
-        assert!(state.advance_to(&Blowup, 2.0, 1.0, &tol).is_err());
+        assert!(state.advance_to(&mut Blowup, 2.0, 1.0, &tol).is_err());
     }
 }

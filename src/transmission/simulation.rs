@@ -95,7 +95,7 @@ struct Driven<'a> {
 }
 
 impl OdeSystem<STATES> for Driven<'_> {
-    fn derivatives(&self, t: f64, y: &[f64; STATES], dy: &mut [f64; STATES]) {
+    fn derivatives(&mut self, t: f64, y: &[f64; STATES], dy: &mut [f64; STATES]) {
         let (speed, torque) = self.inputs.at(t);
         self.model.derivatives(y, speed, torque, dy);
     }
@@ -206,8 +206,8 @@ impl Simulation {
     /// Integrates to exactly `target`; refuses to return diverged outputs.
     pub fn advance_to(&mut self, target: f64) -> Result<(), SimulationError> {
         let max_step = self.max_step();
-        let system = Driven { model: &self.model, inputs: &self.state.inputs };
-        self.state.integrator.advance_to(&system, target, max_step, &self.tolerances)?;
+        let mut system = Driven { model: &self.model, inputs: &self.state.inputs };
+        self.state.integrator.advance_to(&mut system, target, max_step, &self.tolerances)?;
         self.check_outputs()
     }
 
