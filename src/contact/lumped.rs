@@ -8,6 +8,7 @@
 
 use crate::config::{Config, ConfigError};
 use crate::contact::iso6336::iso_stiffness;
+use crate::contact::{MeshEvaluation, MeshState};
 use crate::geometry::PairGeometry;
 use std::f64::consts::TAU;
 
@@ -24,13 +25,25 @@ pub struct GearPairState {
     pub pinion_speed: f64,
     pub wheel_angle: f64,
     pub wheel_speed: f64,
+    /// Displacement of the pinion centre relative to the wheel centre, u_p − u_w, housing
+    /// frame, m: flexible supports move the flanks along the line of action (MODEL.md §5).
+    pub centre_offset: [f64; 2],
+    /// Its rate, m/s.
+    pub centre_offset_rate: [f64; 2],
 }
 
 /// What the mesh does to the gears at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MeshForces {
-    /// Deflection along the line of action d = r_bp·θp − r_bw·θw, m.
+    /// Deflection along the line of action d = r_bp·θp − r_bw·θw, m (the rotations only: the
+    /// transmission error of MODEL.md §9).
     pub deflection: f64,
+    /// Compression of the flanks in contact, m: d on the drive side, −j − d on the coast side,
+    /// each plus the centre offset projected on that side's line of action.
+    pub compression: f64,
+    /// ∂(compression)/∂q for q = (x_p, y_p, θp, x_w, y_w, θw) of the side in contact (zero
+    /// without contact).
+    pub compression_gradient: [f64; 6],
     /// Total normal force, N (≥ 0, on whichever flanks are in contact).
     pub normal_force: f64,
     /// Torque of the mesh on the pinion, in its positive sense, N·m.
@@ -188,15 +201,29 @@ impl LumpedMesh {
         self.single_pair_stiffness + (self.double_contact_stiffness - self.single_pair_stiffness) * weight
     }
 
+    /// Directions of the force on the wheel on the drive and on the coast side (the lines of
+    /// action of MODEL.md §5 at the nominal centres).
+    fn line_of_action_normals(&self) -> [[f64; 2]; 2] {
+        let (sin_a, cos_a) = self.operating_pressure_angle.sin_cos();
+        [[sin_a, cos_a], [sin_a, -cos_a]]
+    }
+
     /// Forces of the mesh for a state of the gears.
     pub fn forces(&self, state: &GearPairState) -> MeshForces {
         let [base_pinion, base_wheel] = self.base_radius;
         let deflection = base_pinion * state.pinion_angle - base_wheel * state.wheel_angle;
         let deflection_rate = base_pinion * state.pinion_speed - base_wheel * state.wheel_speed;
+        // Moving the pinion centre toward the wheel along a side's line of action compresses
+        // that side's flanks by the projection (the hybrid rung's ∂δ/∂x, candidates.rs).
+        let [drive_normal, coast_normal] = self.line_of_action_normals();
+        let project = |v: [f64; 2], n: [f64; 2]| v[0] * n[0] + v[1] * n[1];
+        let drive_compression = deflection + project(state.centre_offset, drive_normal);
+        let coast_compression =
+            -self.normal_backlash - deflection + project(state.centre_offset, coast_normal);
         // Coast flanks mesh in the mirrored cycle (choice: the phase offset between the two
         // flank sides, set by the tooth thicknesses, is not modelled in this rung).
-        let drive = deflection > 0.0;
-        let coast = deflection < -self.normal_backlash;
+        let drive = drive_compression > 0.0;
+        let coast = !drive && coast_compression > 0.0;
         if !(drive || coast) {
             return MeshForces { deflection, ..MeshForces::default() };
         }
@@ -205,22 +232,20 @@ impl LumpedMesh {
         let (weight, entering_share) = self.cycle_weights(phase);
         let stiffness = self.single_pair_stiffness
             + (self.double_contact_stiffness - self.single_pair_stiffness) * weight;
-        let (compression, compression_rate) = if drive {
-            (deflection, deflection_rate)
-        } else {
-            (-self.normal_backlash - deflection, -deflection_rate)
-        };
-        let normal_force = (stiffness * compression + self.damping * compression_rate).max(0.0);
-        if normal_force == 0.0 {
-            return MeshForces { deflection, ..MeshForces::default() };
-        }
         // Drive contact pushes the wheel forward; coast contact pushes it back.
         let side = if drive { 1.0 } else { -1.0 };
+        let normal = if drive { drive_normal } else { coast_normal };
+        let compression = if drive { drive_compression } else { coast_compression };
+        let compression_rate = side * deflection_rate + project(state.centre_offset_rate, normal);
+        let normal_force = (stiffness * compression + self.damping * compression_rate).max(0.0);
+        if normal_force == 0.0 {
+            return MeshForces { deflection, compression, ..MeshForces::default() };
+        }
+        let compression_gradient =
+            [normal[0], normal[1], side * base_pinion, -normal[0], -normal[1], -side * base_wheel];
         let mut pinion_torque = -side * normal_force * base_pinion;
         let mut wheel_torque = side * normal_force * base_wheel;
-        let (sin_a, cos_a) = self.operating_pressure_angle.sin_cos();
-        // Normal n of the line of action (force on the wheel) and the tangent z × n.
-        let normal = [sin_a, side * cos_a];
+        // The tangent z × n of the line of action.
         let tangent = [-normal[1], normal[0]];
         let mut force_on_wheel = [normal_force * normal[0], normal_force * normal[1]];
         // Smoothed Coulomb friction at the two candidate pairs (MODEL.md §5): the entering
@@ -247,6 +272,8 @@ impl LumpedMesh {
         let pairs_in_contact = if weight > 0.5 { 2 } else { 1 };
         MeshForces {
             deflection,
+            compression,
+            compression_gradient,
             normal_force,
             pinion_torque,
             wheel_torque,
@@ -255,6 +282,38 @@ impl LumpedMesh {
             pairs_in_contact,
             friction_power,
         }
+    }
+}
+
+impl LumpedMesh {
+    /// The mesh at coordinates q = (x_p, y_p, θp, x_w, y_w, θw) and rates, in the form the
+    /// hybrid rung gives it ([`MeshEvaluation`]: generalised forces on q, tangent stiffness
+    /// k·∇c ∇cᵀ of the elastic force, TE, friction power), so that the transmission treats
+    /// every rung alike. No pairs are listed: this rung has none of its own.
+    pub fn evaluate(&self, state: &MeshState, out: &mut MeshEvaluation) {
+        let (q, v) = (&state.coordinates, &state.velocities);
+        let forces = self.forces(&GearPairState {
+            pinion_angle: q[2],
+            pinion_speed: v[2],
+            wheel_angle: q[5],
+            wheel_speed: v[5],
+            centre_offset: [q[0] - q[3], q[1] - q[4]],
+            centre_offset_rate: [v[0] - v[3], v[1] - v[4]],
+        });
+        let [fx, fy] = forces.force_on_wheel;
+        out.count = 0;
+        out.generalised_force = [-fx, -fy, forces.pinion_torque, fx, fy, forces.wheel_torque];
+        let g = forces.compression_gradient;
+        for (row, line) in out.tangent_stiffness.iter_mut().enumerate() {
+            for (column, value) in line.iter_mut().enumerate() {
+                *value = forces.stiffness * g[row] * g[column];
+            }
+        }
+        out.mesh_stiffness = forces.stiffness;
+        out.normal_force = forces.normal_force;
+        out.friction_power = forces.friction_power;
+        out.transmission_error = forces.deflection;
+        out.pairs_in_contact = usize::try_from(forces.pairs_in_contact).unwrap_or(0);
     }
 }
 
@@ -314,6 +373,7 @@ mod tests {
                 pinion_speed: 157.0,
                 wheel_angle: 0.013 * k as f64 * r[0] / r[1],
                 wheel_speed: 157.0 * r[0] / r[1] * 0.999,
+                ..GearPairState::default()
             };
             let f = mesh.forces(&state);
             let rate = r[0] * state.pinion_speed - r[1] * state.wheel_speed;
@@ -321,5 +381,90 @@ mod tests {
             assert!(f.friction_power >= 0.0);
             assert!((work + f.normal_force * rate + f.friction_power).abs() < 1e-9 * f.normal_force * 157.0);
         }
+    }
+
+    /// The centre terms of the lumped deflection are the hybrid rung's: on each side, the
+    /// gradient of the compression with respect to (x_p, y_p, θp, x_w, y_w, θw) equals minus
+    /// the gradient of the rigid separation of the hybrid contact search (candidates.rs,
+    /// MODEL.md §5) for a pair near the pitch point, where the two models coincide.
+    #[test]
+    fn centre_terms_match_the_hybrid_separation_gradient() {
+        use crate::contact::{HybridMesh, PairCompliance, Side};
+        use crate::geometry::{GearDeviations, GearRole};
+        let config = Config::default();
+        let pair = PairGeometry::from_config(&config).unwrap();
+        let deviations = [GearRole::Pinion, GearRole::Wheel].map(|role| {
+            let gear = pair.gear(role);
+            GearDeviations::none(gear.teeth, gear.form_roll_length, gear.tip_roll_length)
+        });
+        let hybrid =
+            HybridMesh::new(&config, &pair, deviations, PairCompliance::ConstantPairStiffness(1e8)).unwrap();
+        let lumped = LumpedMesh::new(&config, &pair, 0.2).unwrap();
+        let r = lumped.base_radius();
+        for (side, deflection) in [(Side::Drive, 10e-6), (Side::Coast, -lumped.normal_backlash() - 10e-6)] {
+            let mut state = MeshState::default();
+            state.coordinates[2] = deflection / r[0];
+            let mut hybrid_out = MeshEvaluation::default();
+            hybrid.evaluate(&state, &mut hybrid_out).unwrap();
+            // The pair of that side closest to the pitch point (pinion tooth 0 there at θp ≈ 0).
+            let candidate = hybrid_out.candidates.pairs[..hybrid_out.candidates.count]
+                .iter()
+                .filter(|c| c.side == side)
+                .min_by_key(|c| c.pinion_tooth.abs())
+                .unwrap();
+            let forces =
+                lumped.forces(&GearPairState { pinion_angle: state.coordinates[2], ..Default::default() });
+            for k in 0..6 {
+                let expected = -candidate.gradient[k];
+                // The hybrid normal is that of the actual contact (pressure angle at the
+                // deflected, rolled position); 1e-3 covers the µrad offsets of 10 µm here.
+                let scale = if k == 2 || k == 5 { r[0].max(r[1]) } else { 1.0 };
+                assert!(
+                    (forces.compression_gradient[k] - expected).abs() < 1e-3 * scale,
+                    "{side:?} component {k}: lumped {} hybrid {expected}",
+                    forces.compression_gradient[k]
+                );
+            }
+        }
+    }
+
+    /// Moving the pinion centre along the drive line of action by u compresses the drive
+    /// flanks as much as turning the pinion by u/r_bp: same force, and the generalised forces
+    /// are those of one force along the line of action (no net force on the pair).
+    #[test]
+    fn centre_offset_acts_along_the_line_of_action() {
+        let mesh = mesh();
+        let r = mesh.base_radius();
+        let u = 15e-6;
+        let (sin_a, cos_a) = mesh.operating_pressure_angle().sin_cos();
+        // In the middle of single contact, where the stiffness is flat in the pinion angle.
+        let single_middle =
+            TAU / 16.0 * (mesh.double_contact_fraction + 0.5 * (1.0 - mesh.double_contact_fraction));
+        let mut rolled = MeshState::default();
+        rolled.coordinates[2] = single_middle;
+        rolled.coordinates[5] = single_middle * r[0] / r[1];
+        let mut by_rotation = rolled;
+        by_rotation.coordinates[2] += u / r[0];
+        let mut by_translation = rolled;
+        by_translation.coordinates[0] = u * sin_a;
+        by_translation.coordinates[1] = u * cos_a;
+        let (mut a, mut b) = (MeshEvaluation::default(), MeshEvaluation::default());
+        mesh.evaluate(&by_rotation, &mut a);
+        mesh.evaluate(&by_translation, &mut b);
+        assert!(
+            (a.normal_force - b.normal_force).abs() < 1e-9 * a.normal_force,
+            "{} {}",
+            a.normal_force,
+            b.normal_force
+        );
+        let q = b.generalised_force;
+        assert!((q[0] + q[3]).abs() < 1e-9 * b.normal_force && (q[1] + q[4]).abs() < 1e-9 * b.normal_force);
+        // The tangent stiffness is k·∇c∇cᵀ: along the translation it is k.
+        let direction = [sin_a, cos_a, 0.0, 0.0, 0.0, 0.0];
+        let along: f64 = (0..6)
+            .flat_map(|i| (0..6).map(move |j| (i, j)))
+            .map(|(i, j)| direction[i] * b.tangent_stiffness[i][j] * direction[j])
+            .sum();
+        assert!((along / b.mesh_stiffness - 1.0).abs() < 1e-12);
     }
 }

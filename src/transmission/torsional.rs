@@ -135,6 +135,7 @@ impl TorsionalTransmission {
             pinion_speed: y[PINION_SPEED],
             wheel_angle: y[WHEEL_ANGLE],
             wheel_speed: y[WHEEL_SPEED],
+            ..GearPairState::default()
         });
         let input_torque = self.input_shaft.stiffness * (y[MOTOR_ANGLE] - y[PINION_ANGLE])
             + self.input_shaft.damping * (input_speed - y[PINION_SPEED]);
