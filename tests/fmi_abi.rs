@@ -222,7 +222,7 @@ fn fmu_state_round_trips_bit_identically() {
 fn unavailable_fidelity_is_refused_at_initialisation() {
     let fmu = Fmu::new(GUID).unwrap();
     let vr = by_name("fidelity").unwrap().value_reference;
-    assert_eq!(fmi2SetInteger(fmu.component, &vr, 1, &3), FMI2_OK);
+    assert_eq!(fmi2SetInteger(fmu.component, &vr, 1, &2), FMI2_OK);
     assert_eq!(fmi2SetInteger(fmu.component, &vr, 1, &7), FMI2_ERROR);
     assert!(fmu.last_message().contains("allowed are 1 (iso)"), "{}", fmu.last_message());
     assert_eq!(fmi2EnterInitializationMode(fmu.component), FMI2_OK);

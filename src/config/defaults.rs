@@ -198,7 +198,7 @@ impl Default for SolverConfig {
     fn default() -> Self {
         SolverConfig {
             relative_tolerance: 1e-6,
-            // 1e-9 rad and 1 nm: three orders below the micrometre transmission errors.
+            // 1 nm: three orders below the micrometre transmission errors.
             absolute_tolerance: 1e-9,
             // ≥ 100 steps per mesh period (MODEL.md §7).
             max_step_mesh_fraction: 0.01,

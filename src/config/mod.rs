@@ -300,7 +300,8 @@ pub struct FeConfig {
 pub struct SolverConfig {
     /// Relative tolerance of the adaptive integrator.
     pub relative_tolerance: f64,
-    /// Absolute tolerance of the adaptive integrator, on angles (rad) and positions (m).
+    /// Absolute tolerance of the adaptive integrator as a length, m: on positions, on angles
+    /// as the arc at the base radius, on rates times 2π·5 kHz (MODEL.md §7).
     pub absolute_tolerance: f64,
     /// Largest integration step as a fraction of the mesh period.
     pub max_step_mesh_fraction: f64,

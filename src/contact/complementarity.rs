@@ -125,6 +125,9 @@ fn solve_dense(
 /// Gap tolerance of the solve, m (far below any deflection of interest, 1e-6 of a µm).
 pub const GAP_TOLERANCE: f64 = 1e-12;
 const MAX_ITERATIONS: usize = 60;
+/// Sweeps of the Gauss–Seidel fallback (coupling ratios C_ij/C_ii ≲ 0.3 converge to the
+/// tolerance in about 25).
+const GAUSS_SEIDEL_SWEEPS: usize = 200;
 
 impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
     fn gaps(&self, force: &[f64; N], gap: &mut [f64; N], slope: &mut [f64; N]) {
@@ -232,8 +235,69 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
                 active[leaving] = false;
             }
         }
+        // The active set can cycle: a lightly loaded pair on a small radius (corner contact on
+        // the tip rounding) has a steep, concave local term, so Newton overshoots its force
+        // below zero, it leaves, penetrates, enters again. Projected nonlinear Gauss–Seidel
+        // converges where this fails (the compliance is symmetric positive definite and the
+        // local term monotone), linearly at the rate of the coupling between pairs.
+        self.gauss_seidel(&mut force, &mut active)?;
         self.gaps(&force, &mut gap, &mut slope);
-        let residual = (0..n).filter(|&i| active[i]).map(|i| gap[i].abs()).fold(0.0, f64::max);
+        self.finish(force, gap, slope, active, MAX_ITERATIONS)
+    }
+
+    /// Projected nonlinear Gauss–Seidel from `force`: each pair in turn gets the force ≥ 0 that
+    /// closes its gap with the others held (a bracketed Newton on a monotone scalar equation),
+    /// until no force changes by more than the gap tolerance's worth.
+    fn gauss_seidel(&self, force: &mut [f64; N], active: &mut [bool; N]) -> Result<(), SolveError> {
+        let n = self.count;
+        for _ in 0..GAUSS_SEIDEL_SWEEPS {
+            let mut largest_change: f64 = 0.0;
+            for i in 0..n {
+                let others: f64 = self.separation[i]
+                    + (0..n).filter(|&j| j != i).map(|j| self.compliance[i][j] * force[j]).sum::<f64>();
+                let own = self.compliance[i][i];
+                let previous = force[i];
+                if others >= 0.0 {
+                    force[i] = 0.0;
+                } else {
+                    // g(F) = others + C_ii·F + u(F), increasing from g(0) = others < 0;
+                    // g(F) ≥ others + C_ii·F bounds the root by −others/C_ii.
+                    let (mut low, mut high) = (0.0, -others / own);
+                    let mut f = previous.clamp(low, high);
+                    if f == 0.0 {
+                        f = 0.5 * high;
+                    }
+                    for _ in 0..100 {
+                        let (u, du) = (self.local)(i, f);
+                        let g = others + own * f + u;
+                        if g > 0.0 {
+                            high = f;
+                        } else {
+                            low = f;
+                        }
+                        let newton = f - g / (own + du);
+                        let next = if newton > low && newton < high { newton } else { 0.5 * (low + high) };
+                        if (next - f).abs() * own <= 1e-3 * GAP_TOLERANCE || high - low <= f64::EPSILON * high
+                        {
+                            f = next;
+                            break;
+                        }
+                        f = next;
+                    }
+                    force[i] = f;
+                }
+                active[i] = force[i] > 0.0;
+                largest_change = largest_change.max((force[i] - previous).abs() * own);
+            }
+            if largest_change <= GAP_TOLERANCE {
+                return Ok(());
+            }
+        }
+        let mut gap = [0.0; N];
+        let mut slope = [0.0; N];
+        self.gaps(force, &mut gap, &mut slope);
+        let residual =
+            (0..n).map(|i| if active[i] { gap[i].abs() } else { (-gap[i]).max(0.0) }).fold(0.0, f64::max);
         Err(SolveError::NotConverged { residual })
     }
 
@@ -353,5 +417,53 @@ mod tests {
         let problem = linear(3, &[1e-6, 2e-6, 5e-5], &[&rows[0], &rows[1], &rows[2]]);
         let s = problem.solve(None).unwrap();
         assert!(s.force.iter().all(|&f| f == 0.0));
+    }
+
+    /// A pair grazing its mate on the tip rounding (corner contact, R_eq = 0.47 mm) next to a
+    /// loaded involute pair: the state of a dynamic run where the active set cycled. The
+    /// solve must still end in complementarity: closed gaps where F > 0, open ones where
+    /// F = 0, to the gap tolerance.
+    #[test]
+    fn grazing_corner_contact_converges() {
+        use crate::contact::HertzParameters;
+        let hertz = HertzParameters {
+            face_width: 0.014,
+            youngs_modulus: [206e9; 2],
+            poisson_ratio: [0.3; 2],
+            reference_depth: [1e-3; 2],
+        };
+        let mut separation = [0.0; N];
+        separation[..4].copy_from_slice(&[-9.635372337577029e-6, -3.4970998972115586e-5, 1.7e-4, 1.36e-4]);
+        let mut compliance = [[0.0; N]; N];
+        compliance[0][0] = 6.926833932715359e-9;
+        compliance[0][1] = 1.6901676797351473e-9;
+        compliance[1][0] = 1.6901676797351473e-9;
+        compliance[1][1] = 5.291250413652523e-9;
+        compliance[2][2] = 1.0;
+        compliance[3][3] = 1.0;
+        let radius = [0.00046653275819300797, 0.008761895431682211, 0.000467, 0.008717];
+        let problem = ContactProblem {
+            count: 4,
+            separation,
+            compliance,
+            local: |i: usize, f: f64| hertz.compression(f, radius[i]),
+        };
+        let solution = problem.solve(None).unwrap();
+        for i in 0..4 {
+            assert!(solution.force[i] >= 0.0);
+            if solution.force[i] > 0.0 {
+                assert!(solution.gap[i].abs() <= 10.0 * GAP_TOLERANCE, "pair {i}: {solution:?}");
+            } else {
+                assert!(solution.gap[i] >= -GAP_TOLERANCE, "pair {i}: {solution:?}");
+            }
+        }
+        // The involute pair carries what its overlap gives with the grazing pair unloaded:
+        // δ₁ + C₁₁F₁ + u(F₁) = 0.
+        let f1 = solution.force[1];
+        let (u, _) = hertz.compression(f1, radius[1]);
+        assert!(
+            (separation[1] + compliance[1][1] * f1 + u).abs()
+                < 1e-9 * separation[1].abs() + 1e-3 * compliance[1][0]
+        );
     }
 }

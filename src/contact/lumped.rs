@@ -78,6 +78,8 @@ pub struct LumpedMesh {
     normal_backlash: f64,
     /// Roll length on the pinion of the start of active contact A, from T_p, m.
     entry_roll_length: f64,
+    /// (ρ_P − ρ_A)/r_bp: the pinion angle from a tooth's entry at A to the pitch point, rad.
+    entry_angle_offset: f64,
     line_of_action_length: f64,
     operating_pressure_angle: f64,
     friction_coefficient: f64,
@@ -131,6 +133,8 @@ impl LumpedMesh {
             damping: 2.0 * config.mesh.damping_ratio * (mean * equivalent_mass).sqrt(),
             normal_backlash: pair.normal_backlash,
             entry_roll_length: path.start,
+            entry_angle_offset: (pair.base_radius[0] * pair.operating_pressure_angle.tan() - path.start)
+                / pair.base_radius[0],
             line_of_action_length: pair.line_of_action_length,
             operating_pressure_angle: pair.operating_pressure_angle,
             friction_coefficient: config.friction.coefficient,
@@ -178,9 +182,17 @@ impl LumpedMesh {
         TAU / (self.pinion_teeth * pinion_speed.abs())
     }
 
-    /// Position in the mesh cycle, signed, in (−½, ½]: 0 where a new pair enters at A.
+    /// Position in the mesh cycle, signed, in (−½, ½]: 0 where a new pair enters at A. The
+    /// pinion angle is counted as in the hybrid rung: θp = 0 puts pinion tooth 0 at the pitch
+    /// point, so a tooth enters at A when its roll length r_bp·θp + ρ_P − k·p_b is ρ_A.
     fn mesh_phase(&self, pinion_angle: f64) -> f64 {
-        wrap_half(pinion_angle * self.pinion_teeth / TAU)
+        wrap_half((pinion_angle + self.entry_angle_offset) * self.pinion_teeth / TAU)
+    }
+
+    /// The pinion angle at a phase of the mesh cycle (the inverse of the phase within one
+    /// angular pitch), rad.
+    pub fn pinion_angle_at_phase(&self, phase: f64) -> f64 {
+        phase * TAU / self.pinion_teeth - self.entry_angle_offset
     }
 
     /// Weights of the cycle at a phase: (stiffness weight w ∈ [0, 1] of the double-contact
@@ -333,16 +345,16 @@ mod tests {
     fn stiffness_over_the_cycle() {
         let mesh = mesh();
         let n = 100_000;
-        let angular_pitch = TAU / 16.0;
         let mean: f64 =
-            (0..n).map(|i| mesh.stiffness_at(angular_pitch * i as f64 / n as f64)).sum::<f64>() / n as f64;
+            (0..n).map(|i| mesh.stiffness_at(mesh.pinion_angle_at_phase(i as f64 / n as f64))).sum::<f64>()
+                / n as f64;
         // The C¹ steps are antisymmetric about each edge, so they leave the mean unchanged.
         assert!((mean / mesh.mean_stiffness() - 1.0).abs() < 1e-6, "{mean}");
         assert!((mesh.double_contact_stiffness() / mesh.single_pair_stiffness() - 1.75).abs() < 1e-12);
         // Middle of the double zone and of the single zone.
         let eps = 1.0 + mesh.double_contact_fraction;
-        let double = mesh.stiffness_at(angular_pitch * (eps - 1.0) / 2.0);
-        let single = mesh.stiffness_at(angular_pitch * (eps - 1.0 + (2.0 - eps) / 2.0));
+        let double = mesh.stiffness_at(mesh.pinion_angle_at_phase((eps - 1.0) / 2.0));
+        let single = mesh.stiffness_at(mesh.pinion_angle_at_phase(eps - 1.0 + (2.0 - eps) / 2.0));
         assert_eq!(double, mesh.double_contact_stiffness());
         assert_eq!(single, mesh.single_pair_stiffness());
     }
@@ -438,8 +450,8 @@ mod tests {
         let u = 15e-6;
         let (sin_a, cos_a) = mesh.operating_pressure_angle().sin_cos();
         // In the middle of single contact, where the stiffness is flat in the pinion angle.
-        let single_middle =
-            TAU / 16.0 * (mesh.double_contact_fraction + 0.5 * (1.0 - mesh.double_contact_fraction));
+        let single_middle = mesh
+            .pinion_angle_at_phase(mesh.double_contact_fraction + 0.5 * (1.0 - mesh.double_contact_fraction));
         let mut rolled = MeshState::default();
         rolled.coordinates[2] = single_middle;
         rolled.coordinates[5] = single_middle * r[0] / r[1];

@@ -28,13 +28,19 @@ impl PairCompliance {
     /// local Hertz term of the same material and face width (MODEL.md §4).
     pub fn hybrid_from_config(config: &Config) -> Result<Self, String> {
         let [pinion, wheel] = crate::fe::pair_compliance(config).map_err(|e| e.to_string())?;
+        Ok(Self::hybrid_from_tables(config, [pinion.table, wheel.table]))
+    }
+
+    /// The hybrid compliance from FE tables computed before (e.g. shipped in the FMU's
+    /// resources) for the configured gears.
+    pub fn hybrid_from_tables(config: &Config, tables: [ComplianceTable; 2]) -> Self {
         let hertz = HertzParameters {
             face_width: config.face_width,
             youngs_modulus: [config.material.youngs_modulus; 2],
             poisson_ratio: [config.material.poisson_ratio; 2],
-            reference_depth: [pinion.table.reference_depth, wheel.table.reference_depth],
+            reference_depth: [tables[0].reference_depth, tables[1].reference_depth],
         };
-        Ok(PairCompliance::Hybrid { tables: Box::new([pinion.table, wheel.table]), hertz })
+        PairCompliance::Hybrid { tables: Box::new(tables), hertz }
     }
 }
 
@@ -170,13 +176,22 @@ impl HybridMesh {
     /// The hybrid mesh of a configuration: geometry, deviations (a measured profile relative
     /// to `base_folder`), both gears' FE compliance and the local Hertz term.
     pub fn from_config(config: &Config, base_folder: &std::path::Path) -> Result<Self, String> {
+        let compliance = PairCompliance::hybrid_from_config(config)?;
+        Self::with_compliance(config, base_folder, compliance)
+    }
+
+    /// The mesh of a configuration with a given compliance (FE tables computed before).
+    pub fn with_compliance(
+        config: &Config,
+        base_folder: &std::path::Path,
+        compliance: PairCompliance,
+    ) -> Result<Self, String> {
         let pair = PairGeometry::from_config(config).map_err(|e| e.to_string())?;
         let deviations = [crate::geometry::GearRole::Pinion, crate::geometry::GearRole::Wheel]
             .map(|role| GearDeviations::from_config(config, &pair, role, base_folder));
         let [pinion_deviations, wheel_deviations] = deviations;
         let deviations =
             [pinion_deviations.map_err(|e| e.to_string())?, wheel_deviations.map_err(|e| e.to_string())?];
-        let compliance = PairCompliance::hybrid_from_config(config)?;
         HybridMesh::new(config, &pair, deviations, compliance).map_err(|e| e.to_string())
     }
 

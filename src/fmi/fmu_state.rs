@@ -13,7 +13,7 @@ pub const SNAPSHOT_MAGIC: u64 = 0x6764_796e_7374_6174; // "gdynstat"
 /// First bytes of a serialised state.
 const BLOB_MAGIC: &[u8; 8] = b"GEARDYN\0";
 /// Layout version of the blob; bump when `Snapshot` changes.
-const BLOB_VERSION: u32 = 1;
+const BLOB_VERSION: u32 = 2;
 
 /// What an FMU state holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -54,14 +54,19 @@ impl Instance {
     pub fn restore(&mut self, snapshot: &Snapshot) -> FmiResult {
         let simulation = match &snapshot.simulation {
             Some(saved) => {
-                let mut simulation = crate::transmission::Simulation::new(
-                    &snapshot.config,
-                    snapshot.experiment.start_time,
-                    saved.inputs,
+                let failed = |e: crate::transmission::SimulationError| {
+                    FmiError::error(format!("the saved state cannot be restored: {e}"))
+                };
+                // The model is deterministic in its configuration: the one built at
+                // initialisation is reused when the configuration is the same.
+                let model = match &self.simulation {
+                    Some(current) if self.config == snapshot.config => current.model().clone(),
+                    _ => self.build_model(&snapshot.config)?,
+                };
+                Some(
+                    crate::transmission::Simulation::from_parts(model, &snapshot.config, saved.clone())
+                        .map_err(failed)?,
                 )
-                .map_err(|e| FmiError::error(format!("the saved state cannot be restored: {e}")))?;
-                simulation.restore(saved.clone());
-                Some(simulation)
             }
             None => None,
         };

@@ -3,10 +3,10 @@
 use super::instance::{Experiment, FmiError, FmiResult, Instance};
 use super::state_machine::ModelState;
 use crate::builder::RESOURCE_COMPLIANCE;
-use crate::config::Fidelity;
+use crate::config::{Config, Fidelity};
 use crate::fe::PairComplianceTables;
 use crate::transmission::integrator::MAX_STEPS_PER_ADVANCE;
-use crate::transmission::{Inputs, Simulation};
+use crate::transmission::{Inputs, Simulation, Transmission};
 
 /// Relative tolerance on `currentCommunicationPoint` against the FMU's own time: importers
 /// compute t = start + n·h and send ulp-level jitter (FMI-CHECKLIST.md, state machine).
@@ -39,8 +39,37 @@ impl Instance {
 
     /// The model as parameterised now, at the equilibrium of the current inputs.
     pub fn build_simulation(&self) -> FmiResult<Simulation> {
-        Simulation::new(&self.config, self.experiment.start_time, self.inputs)
-            .map_err(|e| FmiError::error(format!("the model cannot be initialised: {e}")))
+        let compliance =
+            self.needs_compliance().then(|| self.compliance_tables()).transpose()?.map(|(t, _)| t);
+        Simulation::with_compliance(
+            &self.config,
+            &self.base_folder(),
+            compliance,
+            self.experiment.start_time,
+            self.inputs,
+        )
+        .map_err(|e| FmiError::error(format!("the model cannot be initialised: {e}")))
+    }
+
+    /// The tabulated and hybrid mesh models start from the FE compliance.
+    fn needs_compliance(&self) -> bool {
+        self.config.fidelity != Fidelity::Iso
+    }
+
+    /// The transmission model of `config` (for restoring a saved state of another
+    /// configuration).
+    pub fn build_model(&self, config: &Config) -> FmiResult<std::sync::Arc<Transmission>> {
+        let compliance =
+            if config.fidelity == Fidelity::Iso { None } else { Some(self.compliance_tables_for(config)?.0) };
+        Transmission::new(config, &self.base_folder(), compliance)
+            .map(std::sync::Arc::new)
+            .map_err(|e| FmiError::error(format!("the model cannot be built: {e}")))
+    }
+
+    /// Relative file names in the parameters (a measured profile) are taken from the
+    /// resources folder.
+    pub fn base_folder(&self) -> std::path::PathBuf {
+        self.resource_folder.clone().unwrap_or_else(|| std::path::PathBuf::from("."))
     }
 
     /// The FE compliance tables for the current parameters: those shipped in the archive's
@@ -48,23 +77,27 @@ impl Instance {
     /// (MODEL.md §4; FMU.md: "a geometry change recomputes the FE compliance at
     /// initialisation"). Returns whether they were reused.
     pub fn compliance_tables(&self) -> FmiResult<(PairComplianceTables, bool)> {
+        self.compliance_tables_for(&self.config)
+    }
+
+    /// The FE compliance tables for `config`: shipped ones when they fit, computed otherwise.
+    fn compliance_tables_for(&self, config: &Config) -> FmiResult<(PairComplianceTables, bool)> {
         let shipped = self
             .resource_folder
             .as_ref()
             .and_then(|folder| std::fs::read(folder.join(RESOURCE_COMPLIANCE)).ok())
             .and_then(|bytes| PairComplianceTables::from_bytes(&bytes).ok());
         match shipped {
-            Some(tables) if tables.matches(&self.config) => Ok((tables, true)),
-            _ => PairComplianceTables::compute(&self.config).map(|tables| (tables, false)).map_err(|e| {
+            Some(tables) if tables.matches(config) => Ok((tables, true)),
+            _ => PairComplianceTables::compute(config).map(|tables| (tables, false)).map_err(|e| {
                 FmiError::error(format!("the FE compliance of the gears cannot be computed: {e}"))
             }),
         }
     }
 
     pub fn exit_initialization(&mut self) -> FmiResult {
-        if self.config.fidelity != Fidelity::Iso {
-            // The tabulated and hybrid mesh models start from the FE compliance.
-            let (_, reused) = self.compliance_tables()?;
+        if self.needs_compliance() {
+            let reused = self.compliance_tables()?.1;
             self.log_event(if reused {
                 "FE compliance tables reused from the resources"
             } else {

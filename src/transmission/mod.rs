@@ -1,9 +1,13 @@
 //! The transmission: degrees of freedom, right-hand side, and the integrator driving it
 //! (MODEL.md §1, §7).
 
+mod bodies;
 pub mod integrator;
+pub mod model;
 mod simulation;
 mod torsional;
 
+pub use bodies::GearBody;
+pub use model::{Drive, Equilibrium, Forces, MeshModel, ModelError, StaticError, Transmission};
 pub use simulation::{Inputs, Outputs, Simulation, SimulationError, SimulationState};
 pub use torsional::{TorsionalState, TorsionalTransmission};

@@ -3,9 +3,15 @@
 //! drive this; it knows nothing of either.
 
 use super::integrator::{Dopri5State, IntegrationError, OdeSystem, Tolerances};
-use super::torsional::{STATES, TorsionalState, TorsionalTransmission};
-use crate::config::{Config, ConfigError, Fidelity};
+use super::model::{
+    DOF, Drive, Forces, MOTOR_ANGLE, ModelError, STATES, State, StaticError, Transmission, coordinate, split,
+};
+use crate::config::{Config, ConfigError};
+use crate::contact::{MeshEvaluation, SolveError};
+use crate::fe::PairComplianceTables;
 use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::sync::Arc;
 
 /// The inputs over a communication step: values at `reference_time` and first-order
 /// derivatives (FMI `canInterpolateInputs`).
@@ -70,6 +76,12 @@ impl Outputs {
 pub enum SimulationError {
     #[error("{0}")]
     Config(#[from] ConfigError),
+    #[error("{0}")]
+    Model(#[from] ModelError),
+    #[error("no quasi-static equilibrium to start from: {0}")]
+    Start(#[from] StaticError),
+    #[error("the contact solve failed at t = {time} s: {error}")]
+    Contact { error: SolveError, time: f64 },
     #[error("integration failed: {0}")]
     Integration(#[from] IntegrationError),
     #[error("{name} became {value} at t = {time} s: the simulation diverged")]
@@ -88,67 +100,102 @@ pub struct SimulationState {
     pub inputs: Inputs,
 }
 
-/// The model with its inputs: the ODE system the integrator sees.
+/// The model with its inputs: the ODE system the integrator sees. The mesh evaluation carries
+/// the contact solve's warm start from one evaluation to the next; a failed solve makes the
+/// derivatives NaN (the integrator stops on them) and is kept to be reported.
 struct Driven<'a> {
-    model: &'a TorsionalTransmission,
+    model: &'a Transmission,
     inputs: &'a Inputs,
+    mesh: &'a mut MeshEvaluation,
+    forces: Forces,
+    failure: Option<(SolveError, f64)>,
 }
 
 impl OdeSystem<STATES> for Driven<'_> {
     fn derivatives(&mut self, t: f64, y: &[f64; STATES], dy: &mut [f64; STATES]) {
         let (speed, torque) = self.inputs.at(t);
-        self.model.derivatives(y, speed, torque, dy);
+        if let Err(e) = self.model.derivatives(y, speed, torque, self.mesh, &mut self.forces, dy) {
+            self.failure.get_or_insert((e, t));
+            dy.fill(f64::NAN);
+        }
     }
 }
 
-/// A transmission in time.
+/// A transmission in time. Cloning is cheap: the model is shared.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    model: TorsionalTransmission,
+    model: Arc<Transmission>,
     tolerances: Tolerances<STATES>,
     max_step_mesh_fraction: f64,
     /// |transmission error| beyond this (one module) is a failure, not a result.
     deflection_limit: f64,
     state: SimulationState,
+    /// The latest mesh evaluation (the next solve's warm start).
+    mesh: MeshEvaluation,
+    outputs: Outputs,
 }
 
 impl Simulation {
-    /// Builds the model of `config` and starts it at `start_time` with `inputs`: at the
-    /// quasi-static equilibrium of those inputs, or at rest in tight drive contact.
+    /// Builds the model of `config` (computing the FE compliance when the fidelity needs it)
+    /// and starts it at `start_time` with `inputs`: at the quasi-static equilibrium of those
+    /// inputs, or at rest in the nominal position. A measured profile is read relative to the
+    /// working folder.
     pub fn new(config: &Config, start_time: f64, inputs: Inputs) -> Result<Self, SimulationError> {
-        config.validate()?;
-        if config.fidelity != Fidelity::Iso {
-            return Err(ConfigError::Invalid {
-                key: "fidelity".into(),
-                message: format!(
-                    "{:?} is not available in this version: the hybrid contact solve and its tables are \
-                     still being built; use \"iso\"",
-                    config.fidelity
-                )
-                .to_lowercase(),
-            }
-            .into());
-        }
-        let model = TorsionalTransmission::new(config)?;
+        Self::with_compliance(config, Path::new("."), None, start_time, inputs)
+    }
+
+    /// As [`Simulation::new`], with FE compliance tables computed before (used when they were
+    /// computed for this geometry) and the folder of relative file names in the configuration.
+    pub fn with_compliance(
+        config: &Config,
+        base_folder: &Path,
+        compliance: Option<PairComplianceTables>,
+        start_time: f64,
+        inputs: Inputs,
+    ) -> Result<Self, SimulationError> {
+        let model = Arc::new(Transmission::new(config, base_folder, compliance)?);
         let inputs = Inputs { reference_time: start_time, ..inputs };
         let (speed, torque) = inputs.at(start_time);
-        let solution: TorsionalState =
-            if config.solver.start_at_equilibrium { model.equilibrium(speed, torque) } else { [0.0; STATES] };
-        let tolerances = model.tolerances(config.solver.relative_tolerance, config.solver.absolute_tolerance);
+        let mut mesh = MeshEvaluation::default();
+        let solution: State = if config.solver.start_at_equilibrium {
+            model.static_equilibrium(0.0, speed, torque, None, &mut mesh)?.state()
+        } else {
+            [0.0; STATES]
+        };
         let first_step = 1e-6;
-        Ok(Simulation {
+        Self::from_parts(
+            model,
+            config,
+            SimulationState { integrator: Dopri5State::new(start_time, solution, first_step), inputs },
+        )
+    }
+
+    /// A simulation of an already built model continuing from a saved state (no start
+    /// equilibrium is solved).
+    pub fn from_parts(
+        model: Arc<Transmission>,
+        config: &Config,
+        state: SimulationState,
+    ) -> Result<Self, SimulationError> {
+        let tolerances =
+            tolerances(&model, config.solver.relative_tolerance, config.solver.absolute_tolerance);
+        let mut simulation = Simulation {
             model,
             tolerances,
             max_step_mesh_fraction: config.solver.max_step_mesh_fraction,
             deflection_limit: config.module,
-            state: SimulationState { integrator: Dopri5State::new(start_time, solution, first_step), inputs },
-        })
+            state,
+            mesh: MeshEvaluation::default(),
+            outputs: Outputs::default(),
+        };
+        simulation.update_outputs()?;
+        Ok(simulation)
     }
 
     /// Non-finite outputs, or a deflection of the mesh beyond one module, are failures (checked
     /// after every advance, and by the FMU at initialisation).
     pub fn check_outputs(&self) -> Result<(), SimulationError> {
-        let outputs = self.outputs();
+        let outputs = &self.outputs;
         if let Some((name, value)) = outputs.first_not_finite() {
             return Err(SimulationError::Diverged { name, value, time: self.time() });
         }
@@ -163,8 +210,9 @@ impl Simulation {
     }
 
     /// Restores a saved state into a simulation built from the same configuration.
-    pub fn restore(&mut self, state: SimulationState) {
+    pub fn restore(&mut self, state: SimulationState) -> Result<(), SimulationError> {
         self.state = state;
+        self.update_outputs()
     }
 
     pub fn state(&self) -> &SimulationState {
@@ -175,7 +223,7 @@ impl Simulation {
         self.state.integrator.time
     }
 
-    pub fn model(&self) -> &TorsionalTransmission {
+    pub fn model(&self) -> &Arc<Transmission> {
         &self.model
     }
 
@@ -190,11 +238,11 @@ impl Simulation {
 
     /// Largest step: a fraction of the mesh period at the current speed (MODEL.md §7).
     fn max_step(&self) -> f64 {
-        let speed = TorsionalTransmission::pinion_speed(&self.state.integrator.solution)
+        let speed = self.state.integrator.solution[super::model::DOF + coordinate::PINION_ANGLE]
             .abs()
             .max(self.state.inputs.at(self.time()).0.abs())
             .max(1.0);
-        self.max_step_mesh_fraction * self.model.mesh.mesh_period(speed)
+        self.max_step_mesh_fraction * self.model.mesh_period(speed)
     }
 
     /// A lower bound on the integrator steps that reaching `target` takes: the integrator never
@@ -206,33 +254,98 @@ impl Simulation {
     /// Integrates to exactly `target`; refuses to return diverged outputs.
     pub fn advance_to(&mut self, target: f64) -> Result<(), SimulationError> {
         let max_step = self.max_step();
-        let mut system = Driven { model: &self.model, inputs: &self.state.inputs };
-        self.state.integrator.advance_to(&mut system, target, max_step, &self.tolerances)?;
+        let mut system = Driven {
+            model: &self.model,
+            inputs: &self.state.inputs,
+            mesh: &mut self.mesh,
+            forces: Forces::default(),
+            failure: None,
+        };
+        let result = self.state.integrator.advance_to(&mut system, target, max_step, &self.tolerances);
+        if let Some((error, time)) = system.failure {
+            return Err(SimulationError::Contact { error, time });
+        }
+        result?;
+        self.update_outputs()?;
         self.check_outputs()
+    }
+
+    /// Evaluates the forces at the current state for the outputs of FMU.md.
+    fn update_outputs(&mut self) -> Result<(), SimulationError> {
+        let y = &self.state.integrator.solution;
+        let (q, v) = split(y);
+        let (speed, torque) = self.state.inputs.at(self.time());
+        let mut forces = Forces::default();
+        self.model
+            .forces(
+                q,
+                v,
+                &Drive { motor_angle: y[MOTOR_ANGLE], input_speed: speed, load_torque: torque },
+                &mut self.mesh,
+                &mut forces,
+            )
+            .map_err(|error| SimulationError::Contact { error, time: self.state.integrator.time })?;
+        let mesh = &self.mesh;
+        use coordinate::*;
+        self.outputs = Outputs {
+            input_torque: forces.input_torque,
+            output_speed: v[HUB_ANGLE],
+            transmission_error: mesh.transmission_error,
+            mesh_force: mesh.normal_force,
+            mesh_stiffness: mesh.mesh_stiffness,
+            pairs_in_contact: i32::try_from(mesh.pairs_in_contact).unwrap_or(i32::MAX),
+            bearing_forces: forces.bearing_on_node.map(|f| [-f.x, -f.y]),
+            pinion_centre: [q[PINION_X], q[PINION_Y]],
+            wheel_centre: [q[WHEEL_X], q[WHEEL_Y]],
+            mesh_power_loss: mesh.friction_power,
+        };
+        Ok(())
     }
 
     /// The outputs of FMU.md now.
     pub fn outputs(&self) -> Outputs {
-        let y = &self.state.integrator.solution;
-        let (speed, _) = self.state.inputs.at(self.time());
-        let r = self.model.response(y, speed);
-        Outputs {
-            input_torque: r.input_torque,
-            output_speed: TorsionalTransmission::hub_speed(y),
-            transmission_error: r.mesh.deflection,
-            mesh_force: r.mesh.normal_force,
-            mesh_stiffness: r.mesh.stiffness,
-            pairs_in_contact: r.mesh.pairs_in_contact,
-            bearing_forces: r.bearing_forces,
-            // Rigid supports in this rung: the centres stay where they are.
-            pinion_centre: [0.0; 2],
-            wheel_centre: [0.0; 2],
-            mesh_power_loss: r.mesh.friction_power,
-        }
+        self.outputs
+    }
+
+    /// The mesh evaluation at the current state (pairs, forces, contact points).
+    pub fn mesh_evaluation(&self) -> &MeshEvaluation {
+        &self.mesh
     }
 
     /// Steps accepted and rejected so far.
     pub fn step_counts(&self) -> (u64, u64) {
         (self.state.integrator.accepted_steps, self.state.integrator.rejected_steps)
     }
+}
+
+/// Angular frequency that turns a displacement tolerance into a rate tolerance, rad/s: the
+/// fine motion the error control must follow is that of the mesh and bearing-node modes, a few
+/// kHz (choice: 2π·5 kHz; docs/integrators.md lists the modes).
+const RATE_TOLERANCE_FREQUENCY: f64 = std::f64::consts::TAU * 5e3;
+
+/// Tolerances per state (MODEL.md §7). `absolute` is a length, m: positions get it as is,
+/// angles as that length at the base radius (the transmission error it makes), rates those
+/// times [`RATE_TOLERANCE_FREQUENCY`]. Absolute angles get no relative part (they grow
+/// without bound).
+fn tolerances(model: &Transmission, relative: f64, absolute: f64) -> Tolerances<STATES> {
+    use coordinate::*;
+    let mut relative_applies = [true; STATES];
+    let mut scale = [absolute; STATES];
+    for (angle, radius) in [
+        (PINION_ANGLE, model.base_radius[0]),
+        (WHEEL_ANGLE, model.base_radius[1]),
+        (HUB_ANGLE, model.base_radius[1]),
+    ] {
+        relative_applies[angle] = false;
+        scale[angle] = absolute / radius;
+    }
+    relative_applies[MOTOR_ANGLE] = false;
+    scale[MOTOR_ANGLE] = absolute / model.base_radius[0];
+    let mut tolerance = [0.0; STATES];
+    for i in 0..DOF {
+        tolerance[i] = scale[i];
+        tolerance[DOF + i] = scale[i] * RATE_TOLERANCE_FREQUENCY;
+    }
+    tolerance[MOTOR_ANGLE] = scale[MOTOR_ANGLE];
+    Tolerances { relative, absolute: tolerance, relative_applies }
 }

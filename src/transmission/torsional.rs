@@ -5,10 +5,10 @@
 //! States (7): θp, ωp, θw, ωw, θL, ωL and θm, the angle of the motor end of the input shaft
 //! (integrated from the imposed input speed). Angles in each body's positive sense.
 
+pub use super::bodies::GearBody;
 use crate::config::{Config, ConfigError};
 use crate::contact::lumped::{GearPairState, LumpedMesh, MeshForces};
 use crate::geometry::PairGeometry;
-use std::f64::consts::PI;
 
 /// Number of first-order states.
 pub const STATES: usize = 7;
@@ -25,31 +25,6 @@ const MOTOR_ANGLE: usize = 6;
 
 /// Standard gravity, m/s².
 const GRAVITY: f64 = 9.80665;
-
-/// One gear's rigid body.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GearBody {
-    pub mass: f64,
-    pub polar_inertia: f64,
-}
-
-impl GearBody {
-    /// Mass and inertia as configured, or from the blank: a disc from the bore to the
-    /// reference circle, face width thick (choice: the teeth add about as much as the tooth
-    /// spaces remove between the root and tip circles).
-    fn from_config(gear: &crate::config::GearConfig, reference_radius: f64, config: &Config) -> Self {
-        let outer = reference_radius;
-        let inner = gear.bore_radius.min(outer);
-        let blank_mass = config.material.density * PI * (outer * outer - inner * inner) * config.face_width;
-        let mass = if gear.mass > 0.0 { gear.mass } else { blank_mass };
-        let polar_inertia = if gear.polar_inertia > 0.0 {
-            gear.polar_inertia
-        } else {
-            0.5 * mass * (outer * outer + inner * inner)
-        };
-        GearBody { mass, polar_inertia }
-    }
-}
 
 /// A torsional spring-damper.
 #[derive(Debug, Clone, PartialEq)]

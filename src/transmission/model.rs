@@ -1,0 +1,597 @@
+//! The transmission of MODEL.md §1: pinion and wheel (x, y, θ each), the load hub θ and the
+//! four bearing nodes (x, y each), 15 degrees of freedom. The shafts twist and bend (shaft.rs),
+//! the bearings are Fukata ball bearings with clearance (bearing/), and the mesh between the
+//! gears is one of the three rungs of the fidelity ladder (MODEL.md §7), all seen through the
+//! same [`MeshEvaluation`]: generalised forces on the six gear coordinates and their tangent
+//! stiffness. Bodies, shafts and bearings are shared by every rung.
+//!
+//! First-order states (31): the 15 coordinates, their 15 rates, and the angle θm of the motor
+//! end of the input shaft (integrated from the imposed input speed).
+
+use super::bodies::GearBody;
+use crate::bearing::BallBearing;
+use crate::config::{Config, ConfigError, Fidelity};
+use crate::contact::lumped::LumpedMesh;
+use crate::contact::{HybridMesh, MeshEvaluation, MeshState, PairCompliance, SolveError};
+use crate::fe::PairComplianceTables;
+use crate::geometry::PairGeometry;
+use crate::shaft::{BendingPoints, Shaft};
+use nalgebra::{SMatrix, SVector, Vector2};
+
+/// Degrees of freedom.
+pub const DOF: usize = 15;
+/// First-order states: coordinates, rates and the motor angle.
+pub const STATES: usize = 2 * DOF + 1;
+/// The state vector.
+pub type State = [f64; STATES];
+/// Coordinates (or rates, or generalised forces) of the 15 degrees of freedom.
+pub type Coordinates = [f64; DOF];
+/// A 15 × 15 matrix (tangent stiffness, mass).
+pub type Matrix = SMatrix<f64, DOF, DOF>;
+
+/// Index of each coordinate (MODEL.md §1). Angles in each body's own positive sense, centre
+/// and node displacements from their nominal positions in the housing frame.
+pub mod coordinate {
+    pub const PINION_X: usize = 0;
+    pub const PINION_Y: usize = 1;
+    pub const PINION_ANGLE: usize = 2;
+    pub const WHEEL_X: usize = 3;
+    pub const WHEEL_Y: usize = 4;
+    pub const WHEEL_ANGLE: usize = 5;
+    pub const HUB_ANGLE: usize = 6;
+    /// x of bearing node k (1…4); y is the next index.
+    pub const fn bearing_x(k: usize) -> usize {
+        7 + 2 * (k - 1)
+    }
+}
+use coordinate::*;
+
+/// Index of the motor angle in the state.
+pub const MOTOR_ANGLE: usize = 2 * DOF;
+
+/// Standard gravity, m/s².
+const GRAVITY: f64 = 9.80665;
+
+/// The mesh of one rung.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MeshModel {
+    /// `iso` (and `tabulated`): a lumped spring-damper along the line of action.
+    Lumped(LumpedMesh),
+    /// `hybrid`: the full contact solve at every evaluation.
+    Hybrid(Box<HybridMesh>),
+}
+
+impl MeshModel {
+    /// The mesh at the gear coordinates (x_p, y_p, θp, x_w, y_w, θw) and rates; `out` holds
+    /// the previous evaluation (the hybrid solve's warm start).
+    #[inline]
+    pub fn evaluate(&self, state: &MeshState, out: &mut MeshEvaluation) -> Result<(), SolveError> {
+        match self {
+            MeshModel::Lumped(mesh) => {
+                mesh.evaluate(state, out);
+                Ok(())
+            }
+            MeshModel::Hybrid(mesh) => mesh.evaluate(state, out),
+        }
+    }
+}
+
+/// Why a transmission cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    #[error("{0}")]
+    Config(#[from] ConfigError),
+    #[error("{0}")]
+    Mesh(String),
+}
+
+/// The forces at one instant, with what the outputs need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forces {
+    /// Generalised force on each coordinate (N or N·m), inertia excluded.
+    pub generalised: Coordinates,
+    /// Torque the input shaft transmits at its motor end, N·m.
+    pub input_torque: f64,
+    /// Torque of the output shaft on the load hub, N·m.
+    pub output_torque: f64,
+    /// Force of the bearing on each node, N (its negative is the force on the housing).
+    pub bearing_on_node: [Vector2<f64>; 4],
+    /// Balls carrying load in each bearing.
+    pub loaded_balls: [usize; 4],
+}
+
+impl Default for Forces {
+    fn default() -> Self {
+        Forces {
+            generalised: [0.0; DOF],
+            input_torque: 0.0,
+            output_torque: 0.0,
+            bearing_on_node: [Vector2::zeros(); 4],
+            loaded_balls: [0; 4],
+        }
+    }
+}
+
+/// What drives the transmission at an instant: the motor end of the input shaft at angle θm
+/// turning at the imposed speed, and the load torque on the hub.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Drive {
+    pub motor_angle: f64,
+    pub input_speed: f64,
+    pub load_torque: f64,
+}
+
+/// The whole transmission.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Transmission {
+    pub fidelity: Fidelity,
+    pub pinion: GearBody,
+    pub wheel: GearBody,
+    pub hub_inertia: f64,
+    /// Mass of each bearing node, kg.
+    pub node_mass: [f64; 4],
+    pub input_shaft: Shaft,
+    pub output_shaft: Shaft,
+    /// Bearings 1, 2 (input shaft) and 3, 4 (output shaft).
+    pub bearings: [BallBearing; 4],
+    pub mesh: MeshModel,
+    pub base_radius: [f64; 2],
+    pub pinion_teeth: f64,
+    pub normal_backlash: f64,
+    pub gravity: bool,
+}
+
+impl Transmission {
+    /// The transmission of `config`. The hybrid (and tabulated) mesh needs the FE compliance:
+    /// `compliance` when given and computed for this geometry, computed here otherwise; a
+    /// measured profile is read relative to `base_folder`.
+    pub fn new(
+        config: &Config,
+        base_folder: &std::path::Path,
+        compliance: Option<PairComplianceTables>,
+    ) -> Result<Self, ModelError> {
+        config.validate()?;
+        let geometry = PairGeometry::from_config(config)?;
+        let relations = &geometry.relations;
+        let pinion = GearBody::from_config(&config.pinion, relations.reference_radius[0], config);
+        let wheel = GearBody::from_config(&config.wheel, relations.reference_radius[1], config);
+        let [base_pinion, base_wheel] = relations.base_radius;
+        let hub_inertia = config.load_hub.inertia;
+        // Modal inertias of the shafts' own torsional modes (the damping ratios refer to
+        // them): the pinion against the imposed motor speed; wheel against hub.
+        let output_modal = wheel.polar_inertia * hub_inertia / (wheel.polar_inertia + hub_inertia);
+        let input_shaft =
+            Shaft::from_config(&config.input_shaft, &config.material, pinion.polar_inertia, pinion.mass);
+        let output_shaft =
+            Shaft::from_config(&config.output_shaft, &config.material, output_modal, wheel.mass);
+        let bearing = |k: usize| {
+            BallBearing::from_config(config.bearing(k), &config.material).map_err(|e| {
+                ModelError::Config(ConfigError::Invalid {
+                    key: format!("bearing[{k}]"),
+                    message: e.to_string(),
+                })
+            })
+        };
+        let bearings = [bearing(1)?, bearing(2)?, bearing(3)?, bearing(4)?];
+        let node_mass = [1, 2, 3, 4].map(|k| config.bearing(k).node_mass);
+        let mesh = match config.fidelity {
+            Fidelity::Iso => {
+                // Equivalent mass of the gear pair along the line of action, for the damping.
+                let equivalent_mass = pinion.polar_inertia * wheel.polar_inertia
+                    / (pinion.polar_inertia * base_wheel * base_wheel
+                        + wheel.polar_inertia * base_pinion * base_pinion);
+                MeshModel::Lumped(LumpedMesh::new(config, &geometry, equivalent_mass)?)
+            }
+            Fidelity::Hybrid => {
+                let compliance = match compliance {
+                    Some(tables) if tables.matches(config) => {
+                        PairCompliance::hybrid_from_tables(config, [tables.pinion, tables.wheel])
+                    }
+                    _ => PairCompliance::hybrid_from_config(config).map_err(ModelError::Mesh)?,
+                };
+                let mesh =
+                    HybridMesh::with_compliance(config, base_folder, compliance).map_err(ModelError::Mesh)?;
+                MeshModel::Hybrid(Box::new(mesh))
+            }
+            Fidelity::Tabulated => {
+                return Err(ConfigError::Invalid {
+                    key: "fidelity".into(),
+                    message: "\"tabulated\" is not available in this version yet; use \"hybrid\" or \"iso\""
+                        .into(),
+                }
+                .into());
+            }
+        };
+        Ok(Transmission {
+            fidelity: config.fidelity,
+            pinion,
+            wheel,
+            hub_inertia,
+            node_mass,
+            input_shaft,
+            output_shaft,
+            bearings,
+            mesh,
+            base_radius: relations.base_radius,
+            pinion_teeth: f64::from(config.pinion.teeth),
+            normal_backlash: relations.normal_backlash,
+            gravity: config.gravity,
+        })
+    }
+
+    /// Mass (or inertia) of each coordinate: the mass matrix is diagonal.
+    pub fn masses(&self) -> Coordinates {
+        let mut m = [0.0; DOF];
+        m[PINION_X] = self.pinion.mass;
+        m[PINION_Y] = self.pinion.mass;
+        m[PINION_ANGLE] = self.pinion.polar_inertia;
+        m[WHEEL_X] = self.wheel.mass;
+        m[WHEEL_Y] = self.wheel.mass;
+        m[WHEEL_ANGLE] = self.wheel.polar_inertia;
+        m[HUB_ANGLE] = self.hub_inertia;
+        for k in 1..=4 {
+            m[bearing_x(k)] = self.node_mass[k - 1];
+            m[bearing_x(k) + 1] = self.node_mass[k - 1];
+        }
+        m
+    }
+
+    /// Cage angle of bearing k for the gear angles: the inner ring turns with its shaft; the
+    /// pinion turns counter-clockwise in its positive sense, the wheel clockwise (geometry/).
+    fn cage_angle(&self, k: usize, q: &Coordinates) -> f64 {
+        let shaft_angle = if k <= 2 { q[PINION_ANGLE] } else { -q[WHEEL_ANGLE] };
+        self.bearings[k - 1].cage_speed(shaft_angle)
+    }
+
+    /// The gear coordinates (x_p, y_p, θp, x_w, y_w, θw) and rates the mesh sees.
+    #[inline]
+    pub fn mesh_state(q: &Coordinates, v: &Coordinates) -> MeshState {
+        let mut state = MeshState::default();
+        state.coordinates.copy_from_slice(&q[..6]);
+        state.velocities.copy_from_slice(&v[..6]);
+        state
+    }
+
+    /// Generalised forces at coordinates q and rates v, driven by `drive`; `mesh` receives the
+    /// mesh evaluation (and warm-starts it).
+    pub fn forces(
+        &self,
+        q: &Coordinates,
+        v: &Coordinates,
+        drive: &Drive,
+        mesh: &mut MeshEvaluation,
+        out: &mut Forces,
+    ) -> Result<(), SolveError> {
+        let Drive { motor_angle, input_speed, load_torque } = *drive;
+        self.mesh.evaluate(&Self::mesh_state(q, v), mesh)?;
+        let f = &mut out.generalised;
+        f[..6].copy_from_slice(&mesh.generalised_force);
+        f[6..].fill(0.0);
+        // Torsion (shaft.rs): the input shaft from the motor end to the pinion, the output
+        // shaft from the wheel to the hub.
+        let input_torque =
+            self.input_shaft.torsion.force(q[PINION_ANGLE] - motor_angle, v[PINION_ANGLE] - input_speed);
+        let output_torque =
+            -self.output_shaft.torsion.force(q[WHEEL_ANGLE] - q[HUB_ANGLE], v[WHEEL_ANGLE] - v[HUB_ANGLE]);
+        f[PINION_ANGLE] += input_torque;
+        f[WHEEL_ANGLE] -= output_torque;
+        f[HUB_ANGLE] += output_torque - load_torque;
+        // Bending: each gear on the two bearing nodes of its shaft.
+        let point = |c: &Coordinates, i: usize| Vector2::new(c[i], c[i + 1]);
+        for (shaft, gear, first) in [(&self.input_shaft, PINION_X, 1), (&self.output_shaft, WHEEL_X, 3)] {
+            let (a, b) = (bearing_x(first), bearing_x(first + 1));
+            let displacement =
+                BendingPoints { gear: point(q, gear), node_a: point(q, a), node_b: point(q, b) };
+            let velocity = BendingPoints { gear: point(v, gear), node_a: point(v, a), node_b: point(v, b) };
+            let bending = shaft.bending.forces(&displacement, &velocity);
+            for (index, force) in [(gear, bending.on_gear), (a, bending.on_node_a), (b, bending.on_node_b)] {
+                f[index] += force.x;
+                f[index + 1] += force.y;
+            }
+        }
+        // Bearings between the nodes and the housing (MODEL.md §6).
+        for k in 1..=4 {
+            let i = bearing_x(k);
+            let response = self.bearings[k - 1].response(point(q, i), point(v, i), self.cage_angle(k, q));
+            f[i] += response.force.x;
+            f[i + 1] += response.force.y;
+            out.bearing_on_node[k - 1] = response.force;
+            out.loaded_balls[k - 1] = response.loaded_balls;
+        }
+        if self.gravity {
+            let masses = self.masses();
+            for y in
+                [PINION_Y, WHEEL_Y, bearing_x(1) + 1, bearing_x(2) + 1, bearing_x(3) + 1, bearing_x(4) + 1]
+            {
+                f[y] -= masses[y] * GRAVITY;
+            }
+        }
+        out.input_torque = input_torque;
+        out.output_torque = output_torque;
+        Ok(())
+    }
+
+    /// dy/dt. A failed contact solve is returned as an error (the caller must not go on).
+    pub fn derivatives(
+        &self,
+        y: &State,
+        input_speed: f64,
+        load_torque: f64,
+        mesh: &mut MeshEvaluation,
+        forces: &mut Forces,
+        dy: &mut State,
+    ) -> Result<(), SolveError> {
+        let (q, v) = split(y);
+        let drive = Drive { motor_angle: y[MOTOR_ANGLE], input_speed, load_torque };
+        self.forces(q, v, &drive, mesh, forces)?;
+        let masses = self.masses();
+        dy[..DOF].copy_from_slice(v);
+        for i in 0..DOF {
+            dy[DOF + i] = forces.generalised[i] / masses[i];
+        }
+        dy[MOTOR_ANGLE] = input_speed;
+        Ok(())
+    }
+
+    /// Elastic tangent stiffness −∂Q/∂q at q (motor end held: the imposed speed grounds the
+    /// input shaft), from the mesh evaluation in `mesh` made at q (MODEL.md §8, linearised).
+    pub fn tangent_stiffness(&self, q: &Coordinates, mesh: &MeshEvaluation) -> Matrix {
+        let mut k = Matrix::zeros();
+        for i in 0..6 {
+            for j in 0..6 {
+                k[(i, j)] = mesh.tangent_stiffness[i][j];
+            }
+        }
+        k[(PINION_ANGLE, PINION_ANGLE)] += self.input_shaft.torsion.stiffness;
+        let torsion = self.output_shaft.torsion.stiffness;
+        k[(WHEEL_ANGLE, WHEEL_ANGLE)] += torsion;
+        k[(HUB_ANGLE, HUB_ANGLE)] += torsion;
+        k[(WHEEL_ANGLE, HUB_ANGLE)] -= torsion;
+        k[(HUB_ANGLE, WHEEL_ANGLE)] -= torsion;
+        for (shaft, gear, first) in [(&self.input_shaft, PINION_X, 1), (&self.output_shaft, WHEEL_X, 3)] {
+            for (leg, node) in
+                [(&shaft.bending.leg_a, bearing_x(first)), (&shaft.bending.leg_b, bearing_x(first + 1))]
+            {
+                for d in 0..2 {
+                    let (g, n) = (gear + d, node + d);
+                    k[(g, g)] += leg.stiffness;
+                    k[(n, n)] += leg.stiffness;
+                    k[(g, n)] -= leg.stiffness;
+                    k[(n, g)] -= leg.stiffness;
+                }
+            }
+        }
+        for kb in 1..=4 {
+            let i = bearing_x(kb);
+            let node = Vector2::new(q[i], q[i + 1]);
+            let s = self.bearings[kb - 1].tangent_stiffness(node, self.cage_angle(kb, q));
+            for a in 0..2 {
+                for b in 0..2 {
+                    k[(i + a, i + b)] += s[(a, b)];
+                }
+            }
+        }
+        k
+    }
+
+    /// Speed of the wheel (and hub) in steady rotation with the pinion at `pinion_speed`.
+    pub fn wheel_speed(&self, pinion_speed: f64) -> f64 {
+        pinion_speed * self.base_radius[0] / self.base_radius[1]
+    }
+
+    /// Mesh period at a pinion speed, s.
+    pub fn mesh_period(&self, pinion_speed: f64) -> f64 {
+        std::f64::consts::TAU / (self.pinion_teeth * pinion_speed.abs())
+    }
+
+    /// The quasi-static equilibrium with the pinion at `pinion_angle`, steady rotation at
+    /// `input_speed` and `load_torque` on the hub (MODEL.md §8): every coordinate but θp is
+    /// solved for, with inertia and the rate-dependent forces of the steady rotation (friction)
+    /// included; the motor angle follows from the input shaft's twist. Newton's method with the
+    /// tangent stiffness, a backtracking line search on the residual, and a start from the
+    /// load path (mesh force → lever rule → bearing static deflections).
+    pub fn static_equilibrium(
+        &self,
+        pinion_angle: f64,
+        input_speed: f64,
+        load_torque: f64,
+        guess: Option<&Coordinates>,
+        mesh: &mut MeshEvaluation,
+    ) -> Result<Equilibrium, StaticError> {
+        let mut v = [0.0; DOF];
+        v[PINION_ANGLE] = input_speed;
+        v[WHEEL_ANGLE] = self.wheel_speed(input_speed);
+        v[HUB_ANGLE] = v[WHEEL_ANGLE];
+        let mut q = match guess {
+            Some(g) => *g,
+            None => self.load_path_guess(pinion_angle, input_speed, load_torque, mesh)?,
+        };
+        q[PINION_ANGLE] = pinion_angle;
+        let mut forces = Forces::default();
+        // The residual of the free coordinates (θp is held; its equation sets θm).
+        let residual = |q: &Coordinates, mesh: &mut MeshEvaluation, forces: &mut Forces| {
+            // The motor angle does not enter the free equations: the input shaft acts on θp only.
+            let drive = Drive { motor_angle: 0.0, input_speed, load_torque };
+            self.forces(q, &v, &drive, mesh, forces)?;
+            let mut r = SVector::<f64, DOF>::from_column_slice(&forces.generalised);
+            r[PINION_ANGLE] = 0.0;
+            Ok::<_, SolveError>(r)
+        };
+        // Scale of the residual: the tooth force of the load. 1e-7 of it is a displacement
+        // of ~4e-12 m at the mesh stiffness, far below any output's resolution, and above
+        // the round-off of the summed bearing, shaft and mesh forces (~1e-8 of it).
+        let force_scale = (load_torque.abs() / self.base_radius[1]).max(1.0);
+        let tolerance = 1e-7 * force_scale;
+        let mut r = residual(&q, mesh, &mut forces)?;
+        for iteration in 0..100 {
+            let norm = weighted_norm(&r, &self.base_radius);
+            if norm <= tolerance {
+                let motor_angle =
+                    pinion_angle + self.pinion_torque_balance(&forces) / self.input_shaft.torsion.stiffness;
+                // The forces with the motor end where it holds the pinion.
+                let drive = Drive { motor_angle, input_speed, load_torque };
+                self.forces(&q, &v, &drive, mesh, &mut forces)?;
+                return Ok(Equilibrium {
+                    coordinates: q,
+                    rates: v,
+                    motor_angle,
+                    iterations: iteration,
+                    forces,
+                });
+            }
+            let mut k = self.tangent_stiffness(&q, mesh);
+            // θp held; a node inside its clearance has no bearing stiffness yet: a small
+            // regularisation (1e-9 of the largest diagonal term) keeps the step defined.
+            let largest = (0..DOF).map(|i| k[(i, i)]).fold(0.0, f64::max);
+            for i in 0..DOF {
+                k[(PINION_ANGLE, i)] = 0.0;
+                k[(i, PINION_ANGLE)] = 0.0;
+                k[(i, i)] += 1e-9 * largest;
+            }
+            k[(PINION_ANGLE, PINION_ANGLE)] = 1.0;
+            let step = k.lu().solve(&r).ok_or(StaticError::Singular { pinion_angle })?;
+            // Backtracking: accept the first fraction that reduces the residual.
+            let mut fraction = 1.0;
+            loop {
+                let mut trial = q;
+                for i in 0..DOF {
+                    trial[i] += fraction * step[i];
+                }
+                let trial_residual = residual(&trial, mesh, &mut forces)?;
+                if weighted_norm(&trial_residual, &self.base_radius) < norm || fraction < 1e-6 {
+                    q = trial;
+                    r = trial_residual;
+                    break;
+                }
+                fraction *= 0.5;
+            }
+        }
+        Err(StaticError::NotConverged { pinion_angle, residual: weighted_norm(&r, &self.base_radius) })
+    }
+
+    /// The torque the input shaft must transmit to hold the pinion: minus the other torques on it.
+    fn pinion_torque_balance(&self, forces: &Forces) -> f64 {
+        -(forces.generalised[PINION_ANGLE] - forces.input_torque)
+    }
+
+    /// A start for the static Newton iteration: the mesh deflection that carries the load with
+    /// rigid supports, the gear loads split between the bearings by the lever rule, each
+    /// bearing node at its static deflection under its share, each gear centre on the line
+    /// between its nodes plus the bending deflection under its load.
+    fn load_path_guess(
+        &self,
+        pinion_angle: f64,
+        input_speed: f64,
+        load_torque: f64,
+        mesh: &mut MeshEvaluation,
+    ) -> Result<Coordinates, StaticError> {
+        let mut q = [0.0; DOF];
+        q[PINION_ANGLE] = pinion_angle;
+        let mut v = [0.0; DOF];
+        v[PINION_ANGLE] = input_speed;
+        v[WHEEL_ANGLE] = self.wheel_speed(input_speed);
+        // Rigid supports: Newton (bracketed) on the wheel angle for the wheel torque balance.
+        let [base_pinion, base_wheel] = self.base_radius;
+        let rigid_angle = pinion_angle * base_pinion / base_wheel;
+        let side = if load_torque >= 0.0 { 1.0 } else { -1.0 };
+        let offset = if load_torque >= 0.0 { 0.0 } else { self.normal_backlash };
+        let mut deflection = side * 1e-6 + -offset;
+        for _ in 0..60 {
+            q[WHEEL_ANGLE] = rigid_angle - deflection / base_wheel;
+            self.mesh.evaluate(&Self::mesh_state(&q, &v), mesh)?;
+            let residual = mesh.generalised_force[5] - load_torque;
+            let slope = mesh.tangent_stiffness[5][5].max(1e3);
+            // dQ_θw/d(deflection) = K_θwθw / r_bw: more deflection, more wheel torque.
+            let change = -residual / slope * base_wheel;
+            deflection += change.clamp(-20e-6, 20e-6);
+            if change.abs() < 1e-12 {
+                break;
+            }
+        }
+        q[HUB_ANGLE] = q[WHEEL_ANGLE] - load_torque / self.output_shaft.torsion.stiffness;
+        let on_pinion = Vector2::new(mesh.generalised_force[0], mesh.generalised_force[1]);
+        let on_wheel = Vector2::new(mesh.generalised_force[3], mesh.generalised_force[4]);
+        let gravity =
+            |mass: f64| if self.gravity { Vector2::new(0.0, -mass * GRAVITY) } else { Vector2::zeros() };
+        for (shaft, gear, first, load) in [
+            (&self.input_shaft, PINION_X, 1, on_pinion + gravity(self.pinion.mass)),
+            (&self.output_shaft, WHEEL_X, 3, on_wheel + gravity(self.wheel.mass)),
+        ] {
+            let (leg_a, leg_b) = (shaft.bending.leg_a.stiffness, shaft.bending.leg_b.stiffness);
+            let total = leg_a + leg_b;
+            let mut nodes = [Vector2::zeros(); 2];
+            for (n, share) in [(0, leg_a / total), (1, leg_b / total)] {
+                let k = first + n;
+                let bearing = &self.bearings[k - 1];
+                let node_load = load * share + gravity(self.node_mass[k - 1]);
+                nodes[n] = bearing
+                    .static_displacement(node_load, self.cage_angle(k, &q))
+                    .map_err(|e| StaticError::Bearing(e.to_string()))?;
+                q[bearing_x(k)] = nodes[n].x;
+                q[bearing_x(k) + 1] = nodes[n].y;
+            }
+            let centre = (nodes[0] * leg_a + nodes[1] * leg_b) / total + load / total;
+            q[gear] = centre.x;
+            q[gear + 1] = centre.y;
+        }
+        Ok(q)
+    }
+}
+
+/// A quasi-static equilibrium of the whole transmission.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equilibrium {
+    pub coordinates: Coordinates,
+    /// The steady-rotation rates.
+    pub rates: Coordinates,
+    /// Angle of the motor end that holds the pinion there, rad.
+    pub motor_angle: f64,
+    pub iterations: usize,
+    pub forces: Forces,
+}
+
+impl Equilibrium {
+    /// As a first-order state.
+    pub fn state(&self) -> State {
+        let mut y = [0.0; STATES];
+        y[..DOF].copy_from_slice(&self.coordinates);
+        y[DOF..2 * DOF].copy_from_slice(&self.rates);
+        y[MOTOR_ANGLE] = self.motor_angle;
+        y
+    }
+}
+
+/// Why a static equilibrium was not found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StaticError {
+    #[error("{0}")]
+    Contact(#[from] SolveError),
+    #[error("{0}")]
+    Bearing(String),
+    #[error("the static stiffness is singular at pinion angle {pinion_angle} rad")]
+    Singular { pinion_angle: f64 },
+    #[error("no static equilibrium at pinion angle {pinion_angle} rad (residual {residual} N)")]
+    NotConverged { pinion_angle: f64, residual: f64 },
+}
+
+/// Residual norm with torques turned into forces at the base radii (N).
+fn weighted_norm(r: &SVector<f64, DOF>, base_radius: &[f64; 2]) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..DOF {
+        let scale = match i {
+            PINION_ANGLE => 1.0 / base_radius[0],
+            WHEEL_ANGLE | HUB_ANGLE => 1.0 / base_radius[1],
+            _ => 1.0,
+        };
+        sum += (r[i] * scale).powi(2);
+    }
+    sum.sqrt()
+}
+
+/// Coordinates and rates of a state.
+#[inline]
+pub fn split(y: &State) -> (&Coordinates, &Coordinates) {
+    let (q, rest) = y.split_at(DOF);
+    let (v, _) = rest.split_at(DOF);
+    (q.try_into().expect("DOF coordinates"), v.try_into().expect("DOF rates"))
+}
