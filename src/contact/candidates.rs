@@ -2,7 +2,10 @@
 //! deviations added (MODEL.md §3, §5), and the gradient of that separation with respect to
 //! the six coordinates of the two gears. Fixed capacity, no allocation.
 
-use super::separation::{ContactKind, LineOfAction, PairPosition, Separation, SeparationModel, Side};
+use super::separation::{
+    ContactKind, LineOfAction, PairPosition, Separation, SeparationModel, Side, fast_ceil, fast_floor,
+    fast_round,
+};
 use crate::geometry::GearDeviations;
 use nalgebra::Vector2;
 
@@ -82,8 +85,8 @@ fn add_side(
     let high = p.tip_roll_length + margin;
     let sign = side.sign();
     // Drive: s_p(k) = s_p(0) + k·p_b; coast: s_p(0) − k·p_b.
-    let first = ((low - pinion_roll_0) / pitch).ceil() as i64;
-    let last = ((high - pinion_roll_0) / pitch).floor() as i64;
+    let first = fast_ceil((low - pinion_roll_0) / pitch) as i64;
+    let last = fast_floor((high - pinion_roll_0) / pitch) as i64;
     for step in first..=last {
         if out.count == MAX_CANDIDATES {
             return;
@@ -91,7 +94,7 @@ fn add_side(
         let pinion_tooth = (sign as i64) * step;
         let pinion_roll = pinion_roll_0 + step as f64 * pitch;
         // The wheel tooth whose flank is nearest its conjugate point L − s_p.
-        let wheel_step = ((line.length - pinion_roll - wheel_roll_0) / pitch).round() as i64;
+        let wheel_step = fast_round((line.length - pinion_roll - wheel_roll_0) / pitch) as i64;
         let wheel_tooth = (sign as i64) * wheel_step;
         let Some(geometry) = model.separation(position, line, side, pinion_tooth, wheel_tooth) else {
             continue;

@@ -40,7 +40,8 @@ impl HertzParameters {
     #[inline]
     pub fn compression(&self, force: f64, equivalent_radius: f64) -> (f64, f64) {
         let f = force.max(FORCE_FLOOR);
-        let a = self.half_width(f, equivalent_radius);
+        // a² itself: a enters only through a², h/a and ln(…/a).
+        let a2 = 4.0 * f * equivalent_radius / (PI * self.face_width * self.contact_modulus());
         let mut value = 0.0;
         let mut slope = 0.0;
         // Two bodies of the same material and depth: one evaluation, twice (the usual case).
@@ -52,21 +53,21 @@ impl HertzParameters {
             let (e, nu, h) =
                 (self.youngs_modulus[body], self.poisson_ratio[body], self.reference_depth[body]);
             let c = 2.0 * (1.0 - nu * nu) / (PI * e * self.face_width);
-            let root = (h * h + a * a).sqrt();
-            let r = h / a;
-            let q = (1.0 + r * r).sqrt();
-            // tail = r(√(1+r²) − r) = r/(√(1+r²) + r), no cancellation.
-            let tail = r / (q + r);
             let k = nu / (1.0 - nu);
-            let bracket = ((h + root) / a).ln() - k * tail;
-            // d(bracket)/da: d ln(...)/da = a/(root·(h+root)) − 1/a;
-            // d tail/dr = 1/(√(1+r²)·(√(1+r²)+r)²), dr/da = −r/a.
-            let d_log = a / (root * (h + root)) - 1.0 / a;
-            let d_tail = 1.0 / (q * (q + r) * (q + r)) * (-r / a);
-            let d_bracket = d_log - k * d_tail;
-            // a ∝ √F: da/dF = a/(2F).
+            // With S = h + √(h² + a²): ln((h + √(h² + a²))/a) = ½·ln(S²/a²), and the tail
+            // (h/a)(√(1 + h²/a²) − h/a) = h/S, free of cancellation.
+            let root = (h * h + a2).sqrt();
+            let sum = h + root;
+            let inverse_sum = 1.0 / sum;
+            let tail = h * inverse_sum;
+            let bracket = 0.5 * (sum * sum / a2).ln() - k * tail;
+            // a·d(bracket)/da = P − 1 + k·P·h/S with P = a²/(√(h² + a²)·S): the derivatives of
+            // the logarithm (a/(√(h²+a²)·S) − 1/a) and of the tail (−P·h/S/a), times a.
+            let p = a2 * inverse_sum / root;
+            let a_d_bracket = p - 1.0 + k * p * tail;
+            // a ∝ √F: da/dF = a/(2F), so d(F·bracket)/dF = bracket + ½·a·d(bracket)/da.
             value += c * f * bracket;
-            slope += c * (bracket + f * d_bracket * a / (2.0 * f));
+            slope += c * (bracket + 0.5 * a_d_bracket);
         }
         if identical {
             value *= 2.0;

@@ -9,7 +9,7 @@ use super::hertz::HertzParameters;
 use super::separation::{ContactKind, PairPosition, SeparationModel, Side};
 use super::squeeze_film::{Lubricant, squeeze_force};
 use crate::config::{Config, ConfigError};
-use crate::fe::ComplianceTable;
+use crate::fe::{ComplianceTable, GridPoint};
 use crate::geometry::{Flank, GearDeviations, PairGeometry};
 use nalgebra::Vector2;
 
@@ -199,29 +199,37 @@ impl HybridMesh {
     }
 
     /// C_ij of the hybrid model: both gears' FE compliance between pair j's load and pair i's
-    /// response (zero beyond the FE sector).
+    /// response (zero beyond the FE sector), at the pairs' positions on the pinion's and the
+    /// wheel's grids.
     #[inline]
-    fn coupling(tables: &[ComplianceTable; 2], candidates: &Candidates, i: usize, j: usize) -> f64 {
+    fn coupling(
+        tables: &[ComplianceTable; 2],
+        candidates: &Candidates,
+        points: &[[GridPoint; 2]; MAX_CANDIDATES],
+        i: usize,
+        j: usize,
+    ) -> f64 {
         let (a, b) = (&candidates.pairs[i], &candidates.pairs[j]);
         let flank = |side: Side| if side == Side::Drive { Flank::Left } else { Flank::Right };
+        let (load_flank, response_flank) = (flank(b.side), flank(a.side));
         let pinion = tables[0]
-            .compliance_between(
-                flank(b.side),
+            .compliance_between_points(
+                load_flank,
                 b.pinion_tooth,
-                b.geometry.pinion_roll_length,
-                flank(a.side),
+                &points[j][0],
+                response_flank,
                 a.pinion_tooth,
-                a.geometry.pinion_roll_length,
+                &points[i][0],
             )
             .unwrap_or(0.0);
         let wheel = tables[1]
-            .compliance_between(
-                flank(b.side),
+            .compliance_between_points(
+                load_flank,
                 b.wheel_tooth,
-                b.geometry.wheel_roll_length,
-                flank(a.side),
+                &points[j][1],
+                response_flank,
                 a.wheel_tooth,
-                a.geometry.wheel_roll_length,
+                &points[i][1],
             )
             .unwrap_or(0.0);
         pinion + wheel
@@ -277,6 +285,17 @@ impl HybridMesh {
                 // cut-off) cannot close: its coupling is not looked up.
                 let deepest = separation[..n].iter().fold(0.0_f64, |m, &d| m.max(-d));
                 let cutoff = self.coupling_cutoff + 2.0 * deepest;
+                // Each pair's position on both gears' grids, located once for all its terms.
+                let mut points = [[GridPoint::default(); 2]; MAX_CANDIDATES];
+                for i in 0..n {
+                    if separation[i] <= cutoff {
+                        let g = &candidates.pairs[i].geometry;
+                        points[i] = [
+                            tables[0].grid_point(g.pinion_roll_length),
+                            tables[1].grid_point(g.wheel_roll_length),
+                        ];
+                    }
+                }
                 for i in 0..n {
                     if separation[i] > cutoff {
                         compliance[i][i] = 1.0;
@@ -286,7 +305,7 @@ impl HybridMesh {
                     // lower triangle is the mirror of the upper one.
                     for j in i..n {
                         if separation[j] <= cutoff {
-                            let value = Self::coupling(tables, candidates, i, j);
+                            let value = Self::coupling(tables, candidates, &points, i, j);
                             compliance[i][j] = value;
                             compliance[j][i] = value;
                         }

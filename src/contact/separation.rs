@@ -182,10 +182,52 @@ pub struct Separation {
     pub equivalent_radius: f64,
 }
 
+/// Beyond 2⁵², every double is an integer (and the truncation below would not be exact).
+const INTEGRAL_BEYOND: f64 = 4_503_599_627_370_496.0;
+
+/// ⌈x⌉ as `f64::ceil`, without its libm call on the portable x86-64 target (no rounding
+/// instruction there): the truncation toward zero is exact below 2⁵², and NaN and the
+/// infinities take the library's path.
+#[inline]
+pub(crate) fn fast_ceil(x: f64) -> f64 {
+    if x.abs() >= INTEGRAL_BEYOND || x.is_nan() {
+        return x.ceil();
+    }
+    let truncated = x as i64 as f64;
+    if truncated < x { truncated + 1.0 } else { truncated }
+}
+
+/// ⌊x⌋ as `f64::floor` (see [`fast_ceil`]).
+#[inline]
+pub(crate) fn fast_floor(x: f64) -> f64 {
+    if x.abs() >= INTEGRAL_BEYOND || x.is_nan() {
+        return x.floor();
+    }
+    let truncated = x as i64 as f64;
+    if truncated > x { truncated - 1.0 } else { truncated }
+}
+
+/// x rounded half away from zero as `f64::round` (see [`fast_ceil`]; x − trunc(x) is exact).
+#[inline]
+pub(crate) fn fast_round(x: f64) -> f64 {
+    if x.abs() >= INTEGRAL_BEYOND || x.is_nan() {
+        return x.round();
+    }
+    let truncated = x as i64 as f64;
+    let fraction = x - truncated;
+    if fraction >= 0.5 {
+        truncated + 1.0
+    } else if fraction <= -0.5 {
+        truncated - 1.0
+    } else {
+        truncated
+    }
+}
+
 /// `x` wrapped into (−π, π].
 #[inline]
 fn wrap_angle(x: f64) -> f64 {
-    x - TAU * ((x + PI) / TAU).ceil() + TAU
+    x - TAU * fast_ceil((x + PI) / TAU) + TAU
 }
 
 /// The separation formulas of one gear pair.
@@ -217,7 +259,8 @@ impl SeparationModel {
         let pressure_angle = cosine.acos();
         let e = centre_line / centre_distance;
         let e_perp = Vector2::new(-e.y, e.x);
-        let (sin, cos) = pressure_angle.sin_cos();
+        // sin and cos of α′ from its cosine, 0 < cosine < 1: no trigonometry again.
+        let (sin, cos) = (((1.0 - cosine) * (1.0 + cosine)).sqrt(), cosine);
         let sign = side.sign();
         Some(LineOfAction {
             centre_distance,
@@ -363,5 +406,32 @@ impl SeparationModel {
             wheel_roll_length: w.involute_end_roll_length,
             equivalent_radius: 1.0 / (curvature + 1.0 / roll),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rounding helpers equal the library's functions (signed zeros aside) on halves,
+    /// near-integers, large and non-finite values.
+    #[test]
+    fn fast_rounding_equals_the_library() {
+        let mut values = vec![0.0, -0.0, 0.5, -0.5, 1.5, -2.5, 0.49999999999999994, -0.49999999999999994];
+        values.extend([1e15 + 0.5, -1e15 - 0.5, 4.5e15, 2f64.powi(52) - 0.5, 2f64.powi(52), 1e300, -1e300]);
+        values.extend([f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, 3.0 - 1e-15, -3.0 + 1e-15]);
+        for k in 0..2000 {
+            let x = (k as f64 - 1000.0) * 0.173 + 1e-9 * k as f64;
+            values.extend([x, x.round(), x.round() + 0.5, x.round() - 0.5]);
+        }
+        let check = |name: &str, fast: fn(f64) -> f64, library: fn(f64) -> f64| {
+            for &x in &values {
+                assert!(fast(x) == library(x), "{name}({x:e}): {} ≠ {}", fast(x), library(x));
+            }
+            assert!(fast(f64::NAN).is_nan(), "{name}(NaN)");
+        };
+        check("ceil", fast_ceil, f64::ceil);
+        check("floor", fast_floor, f64::floor);
+        check("round", fast_round, f64::round);
     }
 }

@@ -74,7 +74,7 @@ pub use mesh::{BoundaryEdge, DofCombination, DofNumbering, Mesh};
 pub use sector::{GearSector, SectorParameters};
 pub use serendipity::{element_stiffness, inverse_map, map_point, shape_functions};
 pub use solver::{FactorisedStiffness, SymbolicStiffness, apply_functional};
-pub use table::{ComplianceGrid, ComplianceTable, RollLengthGrid};
+pub use table::{ComplianceGrid, ComplianceTable, GridPoint, RollLengthGrid};
 
 #[cfg(test)]
 mod compliance_tests;

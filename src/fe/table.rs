@@ -18,6 +18,9 @@ pub struct RollLengthGrid {
 
 /// Values of one flank pairing on the (offset, load, response) grid, and the node derivatives
 /// of the bicubic interpolation. Layout `[(offset · n + load) · n + response]`.
+///
+/// For the evaluation, the 16 power-basis coefficients of each cell's bicubic patch, computed
+/// from the nodes at construction (not serialised: the stored form is the nodes alone).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ComplianceGrid {
     /// Compliances, m/N.
@@ -28,6 +31,10 @@ pub struct ComplianceGrid {
     derivative_response: Vec<f64>,
     /// ∂²G/∂load ∂response.
     derivative_cross: Vec<f64>,
+    /// Per cell `[(offset · (n−1) + i) · (n−1) + j]` of load cell i and response cell j, the
+    /// patch G = Σ_ab c[4a + b]·sᵃ·tᵇ in the local coordinates s, t ∈ [0, 1].
+    #[serde(skip)]
+    coefficients: Vec<[f64; 16]>,
 }
 
 /// The global (FE) compliances of one gear.
@@ -38,7 +45,11 @@ pub struct ComplianceGrid {
 /// left flank (`opposite_flank`) of tooth `offsets[o]`, m/N. Tooth offsets follow the
 /// geometry's numbering: +1 is counter-clockwise of the loaded tooth, −1 the tooth its loaded
 /// right flank faces across the space. Loads on a left flank follow by mirror symmetry.
+///
+/// Read back through [`StoredTable`], which checks the sizes and computes the cell
+/// coefficients (the serialised bytes are those of the stored fields alone).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "StoredTable")]
 pub struct ComplianceTable {
     /// Teeth of the gear (for the cyclic mapping).
     pub teeth: u32,
@@ -56,6 +67,63 @@ pub struct ComplianceTable {
     pub same_flank: ComplianceGrid,
     /// Response on the other flank (left flank of each tooth).
     pub opposite_flank: ComplianceGrid,
+}
+
+/// The serialised form of [`ComplianceTable`]: the same fields in the same order, the grids
+/// without their cell coefficients.
+#[derive(Deserialize)]
+struct StoredTable {
+    teeth: u32,
+    offsets: Vec<i64>,
+    first_roll_length: f64,
+    roll_length_step: f64,
+    positions: usize,
+    reference_depth: f64,
+    same_flank: ComplianceGrid,
+    opposite_flank: ComplianceGrid,
+}
+
+impl TryFrom<StoredTable> for ComplianceTable {
+    type Error = String;
+
+    /// Refuses inconsistent sizes (a foreign or damaged blob) instead of indexing out of range.
+    fn try_from(stored: StoredTable) -> Result<Self, String> {
+        let n = stored.positions;
+        let size = stored.offsets.len().checked_mul(n).and_then(|m| m.checked_mul(n));
+        let consistent = |grid: &ComplianceGrid| {
+            [&grid.values, &grid.derivative_load, &grid.derivative_response, &grid.derivative_cross]
+                .iter()
+                .all(|v| Some(v.len()) == size)
+        };
+        let step = stored.roll_length_step;
+        let valid = n >= 2
+            && step.is_finite()
+            && step > 0.0
+            && stored.offsets.windows(2).all(|w| w[0] < w[1])
+            && consistent(&stored.same_flank)
+            && consistent(&stored.opposite_flank);
+        if !valid {
+            return Err(format!(
+                "inconsistent compliance table ({} offsets, {n} positions, step {step})",
+                stored.offsets.len()
+            ));
+        }
+        let count = stored.offsets.len();
+        let mut table = ComplianceTable {
+            teeth: stored.teeth,
+            offsets: stored.offsets,
+            first_roll_length: stored.first_roll_length,
+            roll_length_step: step,
+            positions: n,
+            reference_depth: stored.reference_depth,
+            same_flank: stored.same_flank,
+            opposite_flank: stored.opposite_flank,
+        };
+        for grid in [&mut table.same_flank, &mut table.opposite_flank] {
+            grid.coefficients = grid.cell_coefficients(count, n, step);
+        }
+        Ok(table)
+    }
 }
 
 /// Node derivatives of the not-a-knot cubic spline through `values` (uniform `step`): exact
@@ -107,10 +175,18 @@ fn spline_derivatives(values: &[f64], step: f64, out: &mut [f64]) {
     out[n - 1] = (values[n - 1] - values[n - 2]) / step + step * (m[n - 2] + 2.0 * m[n - 1]) / 6.0;
 }
 
-/// Hermite basis (value at 0, value at 1, slope at 0, slope at 1) at s ∈ [0, 1].
-fn hermite(s: f64) -> [f64; 4] {
-    let (s2, s3) = (s * s, s * s * s);
-    [2.0 * s3 - 3.0 * s2 + 1.0, -2.0 * s3 + 3.0 * s2, s3 - 2.0 * s2 + s, s3 - s2]
+/// The cubic Hermite basis (value at 0, value at 1, slope at 0, slope at 1) in powers of s:
+/// `HERMITE_POWERS[p][k]` is the coefficient of sᵏ in basis function p.
+const HERMITE_POWERS: [[f64; 4]; 4] =
+    [[1.0, 0.0, -3.0, 2.0], [0.0, 0.0, 3.0, -2.0], [0.0, 1.0, -2.0, 1.0], [0.0, 0.0, -1.0, 1.0]];
+
+/// Where a roll length falls on a table's grid: the cell and the powers (1, s, s², s³) of the
+/// local coordinate in it. Computed once per contact position and gear, it serves every
+/// coupling term of that position ([`ComplianceTable::compliance_between_points`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GridPoint {
+    cell: usize,
+    powers: [f64; 4],
 }
 
 impl ComplianceGrid {
@@ -143,7 +219,54 @@ impl ComplianceGrid {
                 }
             }
         }
-        ComplianceGrid { values, derivative_load, derivative_response, derivative_cross }
+        let mut grid = ComplianceGrid {
+            values,
+            derivative_load,
+            derivative_response,
+            derivative_cross,
+            coefficients: vec![],
+        };
+        grid.coefficients = grid.cell_coefficients(offsets, n, step);
+        grid
+    }
+
+    /// The power-basis coefficients of every cell (layout of `coefficients`): with the node
+    /// matrix F (values, h·slopes, h²·cross derivatives at the cell's corners, ordered as the
+    /// Hermite basis), G(s, t) = h(s)ᵀ F h(t) and h(s) = Hᵀ (1, s, s², s³), so c = H F Hᵀ.
+    fn cell_coefficients(&self, offsets: usize, n: usize, step: f64) -> Vec<[f64; 16]> {
+        let cells = n - 1;
+        let mut out = Vec::with_capacity(offsets * cells * cells);
+        for o in 0..offsets {
+            for i in 0..cells {
+                for j in 0..cells {
+                    let mut nodes = [[0.0; 4]; 4];
+                    for a in 0..2 {
+                        for b in 0..2 {
+                            let k = (o * n + i + a) * n + j + b;
+                            nodes[a][b] = self.values[k];
+                            nodes[2 + a][b] = step * self.derivative_load[k];
+                            nodes[a][2 + b] = step * self.derivative_response[k];
+                            nodes[2 + a][2 + b] = step * step * self.derivative_cross[k];
+                        }
+                    }
+                    let mut c = [0.0; 16];
+                    for (power_s, row) in c.chunks_exact_mut(4).enumerate() {
+                        for (power_t, slot) in row.iter_mut().enumerate() {
+                            let mut sum = 0.0;
+                            for p in 0..4 {
+                                for q in 0..4 {
+                                    sum +=
+                                        HERMITE_POWERS[p][power_s] * nodes[p][q] * HERMITE_POWERS[q][power_t];
+                                }
+                            }
+                            *slot = sum;
+                        }
+                    }
+                    out.push(c);
+                }
+            }
+        }
+        out
     }
 }
 
@@ -205,18 +328,115 @@ impl ComplianceTable {
         self.offsets.binary_search(&d).ok().map(|_| d)
     }
 
-    fn interpolate(
+    /// The cell and local powers of `roll_length` (clamped to the tabulated range).
+    #[inline]
+    pub fn grid_point(&self, roll_length: f64) -> GridPoint {
+        let last = (self.positions - 1) as f64;
+        let x = ((roll_length - self.first_roll_length) / self.roll_length_step).clamp(0.0, last);
+        // x ≥ 0 (or NaN, which propagates through s): truncation is the floor.
+        let cell = (x as usize).min(self.positions - 2);
+        let s = x - cell as f64;
+        GridPoint { cell, powers: [1.0, s, s * s, s * s * s] }
+    }
+
+    /// The bicubic patch of `grid` at sector offset index `o`.
+    #[inline]
+    fn interpolate(&self, grid: &ComplianceGrid, o: usize, load: &GridPoint, response: &GridPoint) -> f64 {
+        let cells = self.positions - 1;
+        let c = &grid.coefficients[(o * cells + load.cell) * cells + response.cell];
+        let t = &response.powers;
+        let mut sum = 0.0;
+        for (row, power) in c.chunks_exact(4).zip(load.powers) {
+            sum += power * (row[0] * t[0] + row[1] * t[1] + row[2] * t[2] + row[3] * t[3]);
+        }
+        sum
+    }
+
+    /// G for a load on the right flank of tooth 0 and a response on the right flank of tooth
+    /// `offset`, at load and response roll lengths (m; clamped to the tabulated range, the
+    /// involute from the form circle to the start of the tip rounding). Zero outside the sector.
+    pub fn compliance(&self, offset: i64, load_roll_length: f64, response_roll_length: f64) -> f64 {
+        let Ok(o) = self.offsets.binary_search(&offset) else { return 0.0 };
+        let (load, response) = (self.grid_point(load_roll_length), self.grid_point(response_roll_length));
+        self.interpolate(&self.same_flank, o, &load, &response)
+    }
+
+    /// G between any flanks of any two teeth: a unit force on `load_flank` of `loaded_tooth`
+    /// at `load_roll_length`, the response on `response_flank` of `responding_tooth` at
+    /// `response_roll_length` (cyclic symmetry; mirror symmetry x → −x turns tooth k into
+    /// tooth −k and a left flank into a right one). `None` when the two teeth are further
+    /// apart than the sector reaches: the FE model says nothing there (the body's twist still
+    /// couples them), and pairs in mesh at once are never that far apart for a contact ratio
+    /// below (sector teeth + 1)/2.
+    pub fn compliance_between(
         &self,
+        load_flank: Flank,
+        loaded_tooth: i64,
+        load_roll_length: f64,
+        response_flank: Flank,
+        responding_tooth: i64,
+        response_roll_length: f64,
+    ) -> Option<f64> {
+        let (load, response) = (self.grid_point(load_roll_length), self.grid_point(response_roll_length));
+        self.compliance_between_points(
+            load_flank,
+            loaded_tooth,
+            &load,
+            response_flank,
+            responding_tooth,
+            &response,
+        )
+    }
+
+    /// [`Self::compliance_between`] at positions already located on the grid by
+    /// [`Self::grid_point`] (the same result; the contact solve locates each pair's position
+    /// once for all its coupling terms).
+    #[inline]
+    pub fn compliance_between_points(
+        &self,
+        load_flank: Flank,
+        loaded_tooth: i64,
+        load: &GridPoint,
+        response_flank: Flank,
+        responding_tooth: i64,
+        response: &GridPoint,
+    ) -> Option<f64> {
+        let offset = self.offset_between(loaded_tooth, responding_tooth)?;
+        let (mirrored_offset, same) = match load_flank {
+            Flank::Right => (offset, response_flank == Flank::Right),
+            Flank::Left => (-offset, response_flank == Flank::Left),
+        };
+        let grid = if same { &self.same_flank } else { &self.opposite_flank };
+        // A mirrored offset outside an asymmetric sector: no coupling, as for the sector's ends.
+        let Ok(o) = self.offsets.binary_search(&mirrored_offset) else { return Some(0.0) };
+        Some(self.interpolate(grid, o, load, response))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hermite basis (value at 0, value at 1, slope at 0, slope at 1) at s ∈ [0, 1].
+    fn hermite(s: f64) -> [f64; 4] {
+        let (s2, s3) = (s * s, s * s * s);
+        [2.0 * s3 - 3.0 * s2 + 1.0, -2.0 * s3 + 3.0 * s2, s3 - 2.0 * s2 + s, s3 - s2]
+    }
+
+    /// The interpolation as it was before the cell coefficients: the Hermite form from the node
+    /// values and derivatives, cell located per call. The reference of the fast path.
+    fn reference_interpolation(
+        table: &ComplianceTable,
         grid: &ComplianceGrid,
         offset: i64,
         load_roll_length: f64,
         response_roll_length: f64,
     ) -> f64 {
-        let Ok(o) = self.offsets.binary_search(&offset) else { return 0.0 };
-        let n = self.positions;
-        let h = self.roll_length_step;
+        let Ok(o) = table.offsets.binary_search(&offset) else { return 0.0 };
+        let n = table.positions;
+        let h = table.roll_length_step;
         let cell = |roll: f64| {
-            let x = ((roll - self.first_roll_length) / h).clamp(0.0, (n - 1) as f64);
+            let x = ((roll - table.first_roll_length) / h).clamp(0.0, (n - 1) as f64);
             let i = (x.floor() as usize).min(n - 2);
             (i, x - i as f64)
         };
@@ -237,42 +457,102 @@ impl ComplianceTable {
         sum
     }
 
-    /// G for a load on the right flank of tooth 0 and a response on the right flank of tooth
-    /// `offset`, at load and response roll lengths (m; clamped to the tabulated range, the
-    /// involute from the form circle to the start of the tip rounding). Zero outside the sector.
-    pub fn compliance(&self, offset: i64, load_roll_length: f64, response_roll_length: f64) -> f64 {
-        self.interpolate(&self.same_flank, offset, load_roll_length, response_roll_length)
+    /// SplitMix64 in [0, 1): reproducible random points without a dependency.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    /// G between any flanks of any two teeth: a unit force on `load_flank` of `loaded_tooth`
-    /// at `load_roll_length`, the response on `response_flank` of `responding_tooth` at
-    /// `response_roll_length` (cyclic symmetry; mirror symmetry x → −x turns tooth k into
-    /// tooth −k and a left flank into a right one). `None` when the two teeth are further
-    /// apart than the sector reaches: the FE model says nothing there (the body's twist still
-    /// couples them), and pairs in mesh at once are never that far apart for a contact ratio
-    /// below (sector teeth + 1)/2.
-    pub fn compliance_between(
-        &self,
-        load_flank: Flank,
-        loaded_tooth: i64,
-        load_roll_length: f64,
-        response_flank: Flank,
-        responding_tooth: i64,
-        response_roll_length: f64,
-    ) -> Option<f64> {
-        let offset = self.offset_between(loaded_tooth, responding_tooth)?;
-        let (mirrored_offset, same) = match load_flank {
-            Flank::Right => (offset, response_flank == Flank::Right),
-            Flank::Left => (-offset, response_flank == Flank::Left),
-        };
-        let grid = if same { &self.same_flank } else { &self.opposite_flank };
-        Some(self.interpolate(grid, mirrored_offset, load_roll_length, response_roll_length))
+    /// The fast path (power-basis cell coefficients, grid points located once) against the
+    /// Hermite form at random points of the FE tables of the FZG pair, inside and beyond the
+    /// tabulated range (clamped), all flanks and tooth pairs: equal to round-off. The terms of
+    /// the Hermite sum are at most a few times max|G|, so 1e-12 of that bounds the round-off of
+    /// both forms with a wide margin and is far below any difference of the patch itself.
+    #[test]
+    fn cell_coefficients_equal_the_hermite_form() {
+        let [pinion, wheel] = crate::fe::pair_compliance(&crate::config::Config::default()).unwrap();
+        let mut state = 7u64;
+        for table in [&pinion.table, &wheel.table] {
+            let largest = table
+                .same_flank
+                .values
+                .iter()
+                .chain(&table.opposite_flank.values)
+                .fold(0.0_f64, |m, v| m.max(v.abs()));
+            let span = table.last_roll_length() - table.first_roll_length;
+            let (flanks, z) = ([Flank::Right, Flank::Left], i64::from(table.teeth));
+            for _ in 0..4000 {
+                let mut roll = || table.first_roll_length - 0.05 * span + 1.1 * span * uniform(&mut state);
+                let (load_roll, response_roll) = (roll(), roll());
+                let load_flank = flanks[(uniform(&mut state) * 2.0) as usize];
+                let response_flank = flanks[(uniform(&mut state) * 2.0) as usize];
+                let loaded_tooth = (uniform(&mut state) * 3.0 * z as f64) as i64 - z;
+                let responding_tooth = loaded_tooth + (uniform(&mut state) * 7.0) as i64 - 3;
+                let fast = table.compliance_between(
+                    load_flank,
+                    loaded_tooth,
+                    load_roll,
+                    response_flank,
+                    responding_tooth,
+                    response_roll,
+                );
+                let reference = table.offset_between(loaded_tooth, responding_tooth).map(|offset| {
+                    let (mirrored, same) = match load_flank {
+                        Flank::Right => (offset, response_flank == Flank::Right),
+                        Flank::Left => (-offset, response_flank == Flank::Left),
+                    };
+                    let grid = if same { &table.same_flank } else { &table.opposite_flank };
+                    reference_interpolation(table, grid, mirrored, load_roll, response_roll)
+                });
+                match (fast, reference) {
+                    (Some(f), Some(r)) => assert!(
+                        (f - r).abs() <= 1e-12 * largest,
+                        "{f:e} {r:e} at {load_roll} {response_roll}"
+                    ),
+                    (f, r) => assert_eq!(f, r),
+                }
+            }
+        }
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+    /// The serialised bytes are those of the stored fields alone (the format the FMU ships is
+    /// unchanged), they read back to an equal table with its cell coefficients, and a blob with
+    /// inconsistent sizes is refused rather than indexed out of range.
+    #[test]
+    fn stored_form_is_unchanged_and_checked() {
+        #[derive(Serialize)]
+        struct Grid<'a>(&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+        #[derive(Serialize)]
+        struct Stored<'a>(u32, &'a [i64], f64, f64, usize, f64, Grid<'a>, Grid<'a>);
+        let table = build(5, &|x, y| (x * y).sin(), &|x, y| x - y * y);
+        let bytes = postcard::to_allocvec(&table).unwrap();
+        fn same(g: &ComplianceGrid) -> Grid<'_> {
+            Grid(&g.values, &g.derivative_load, &g.derivative_response, &g.derivative_cross)
+        }
+        let stored = Stored(
+            table.teeth,
+            &table.offsets,
+            table.first_roll_length,
+            table.roll_length_step,
+            table.positions,
+            table.reference_depth,
+            same(&table.same_flank),
+            same(&table.opposite_flank),
+        );
+        assert_eq!(bytes, postcard::to_allocvec(&stored).unwrap());
+        let back: ComplianceTable = postcard::from_bytes(&bytes).unwrap();
+        assert!(back == table && back.same_flank.coefficients.len() == 3 * 4 * 4);
+        let mut damaged = table.clone();
+        damaged.opposite_flank.derivative_cross.pop();
+        let bytes = postcard::to_allocvec(&damaged).unwrap();
+        assert!(postcard::from_bytes::<ComplianceTable>(&bytes).is_err());
+        let mut damaged = table.clone();
+        damaged.positions = 1;
+        assert!(postcard::from_bytes::<ComplianceTable>(&postcard::to_allocvec(&damaged).unwrap()).is_err());
+    }
 
     fn build(n: usize, f: &dyn Fn(f64, f64) -> f64, g: &dyn Fn(f64, f64) -> f64) -> ComplianceTable {
         let step = 1.0 / (n - 1) as f64;
