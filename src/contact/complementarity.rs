@@ -61,7 +61,7 @@ pub struct ContactSolution {
 /// Gaussian elimination with partial pivoting of the leading `n`×`n` block; `rhs` holds
 /// `columns` right-hand sides, overwritten with the solution.
 fn solve_dense(
-    mut a: [[f64; N]; N],
+    a: &mut [[f64; N]; N],
     n: usize,
     rhs: &mut [[f64; N]; N],
     columns: usize,
@@ -142,9 +142,18 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
 
     /// Solves from the warm start `warm` (its forces and active set, same pair order).
     pub fn solve(&self, warm: Option<&ContactSolution>) -> Result<ContactSolution, SolveError> {
+        let mut solution = warm.copied().unwrap_or_default();
+        self.solve_in_place(&mut solution, warm.is_some())?;
+        Ok(solution)
+    }
+
+    /// [`Self::solve`] into `solution`, warm-started from it when `warm` (no copies of the
+    /// result; `solution` is left as it was when the solve fails).
+    pub fn solve_in_place(&self, solution: &mut ContactSolution, warm: bool) -> Result<(), SolveError> {
         let n = self.count;
         let mut force = [0.0; N];
         let mut active = [false; N];
+        let warm = if warm { Some(&*solution) } else { None };
         for i in 0..n {
             let previous = warm.filter(|w| w.count == n && w.active[i]).map(|w| w.force[i]);
             if let Some(f) = previous {
@@ -174,7 +183,7 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
                 }
             }
             if residual <= GAP_TOLERANCE && worst_open.1 == n {
-                return self.finish(force, gap, slope, active, iteration);
+                return self.finish(force, gap, slope, active, iteration, solution);
             }
             if residual <= 1e3 * GAP_TOLERANCE && worst_open.1 < n {
                 // Add the most penetrating inactive pair.
@@ -195,7 +204,7 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
                 // Nothing active and something penetrates (handled above) or all open.
                 let i = worst_open.1;
                 if i == n {
-                    return self.finish(force, gap, slope, active, iteration);
+                    return self.finish(force, gap, slope, active, iteration, solution);
                 }
                 active[i] = true;
                 force[i] = (-gap[i] / self.compliance[i][i]).max(1.0);
@@ -210,7 +219,7 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
                 jacobian[a][a] += slope[index[a]];
                 rhs[a][0] = -gap[index[a]];
             }
-            solve_dense(jacobian, m, &mut rhs, 1)?;
+            solve_dense(&mut jacobian, m, &mut rhs, 1)?;
             // The longest step that keeps every force ≥ 0; the one that hits zero leaves.
             let mut step = 1.0;
             let mut leaving = n;
@@ -244,7 +253,8 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
         slope: [f64; N],
         active: [bool; N],
         iterations: usize,
-    ) -> Result<ContactSolution, SolveError> {
+        out: &mut ContactSolution,
+    ) -> Result<(), SolveError> {
         let n = self.count;
         let mut index = [0usize; N];
         let mut m = 0;
@@ -254,10 +264,9 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
                 m += 1;
             }
         }
-        let mut stiffness = [[0.0; N]; N];
+        let mut inverse = [[0.0; N]; N];
         if m > 0 {
             let mut jacobian = [[0.0; N]; N];
-            let mut inverse = [[0.0; N]; N];
             for a in 0..m {
                 for b in 0..m {
                     jacobian[a][b] = self.compliance[index[a]][index[b]];
@@ -265,14 +274,17 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
                 jacobian[a][a] += slope[index[a]];
                 inverse[a][a] = 1.0;
             }
-            solve_dense(jacobian, m, &mut inverse, m)?;
-            for a in 0..m {
-                for b in 0..m {
-                    stiffness[index[a]][index[b]] = inverse[a][b];
-                }
+            solve_dense(&mut jacobian, m, &mut inverse, m)?;
+        }
+        // Only now, the solve having succeeded, is the result written.
+        out.stiffness = [[0.0; N]; N];
+        for a in 0..m {
+            for b in 0..m {
+                out.stiffness[index[a]][index[b]] = inverse[a][b];
             }
         }
-        Ok(ContactSolution { count: n, force, gap, active, stiffness, iterations })
+        (out.count, out.force, out.gap, out.active, out.iterations) = (n, force, gap, active, iterations);
+        Ok(())
     }
 }
 

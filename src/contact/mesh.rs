@@ -262,25 +262,37 @@ impl HybridMesh {
                 let c = &candidates.pairs[i];
                 previous[i] == (c.side, c.pinion_tooth, c.wheel_tooth)
             });
-        let warm = if same_pairs { Some(&out.solution) } else { None };
+        // The previous solution, in `out`, is the warm start; the solve overwrites it in place.
+        let warm = same_pairs;
 
         let mut separation = [0.0; MAX_CANDIDATES];
-        let mut compliance = [[0.0; MAX_CANDIDATES]; MAX_CANDIDATES];
         let mut radius = [0.0; MAX_CANDIDATES];
         for i in 0..n {
             separation[i] = candidates.pairs[i].separation;
             radius[i] = candidates.pairs[i].geometry.equivalent_radius;
         }
-        let solution = match &self.compliance {
+        let no_coupling = [[0.0; MAX_CANDIDATES]; MAX_CANDIDATES];
+        match &self.compliance {
             PairCompliance::ConstantPairStiffness(k) => {
-                for (i, row) in compliance.iter_mut().enumerate().take(n) {
+                let mut problem = ContactProblem {
+                    count: n,
+                    separation,
+                    compliance: no_coupling,
+                    local: |_: usize, _: f64| (0.0, 0.0),
+                };
+                for (i, row) in problem.compliance.iter_mut().enumerate().take(n) {
                     row[i] = 1.0 / k;
                 }
-                let problem =
-                    ContactProblem { count: n, separation, compliance, local: |_: usize, _: f64| (0.0, 0.0) };
-                problem.solve(warm)?
+                problem.solve_in_place(&mut out.solution, warm)?;
             }
             PairCompliance::Hybrid { tables, hertz } => {
+                let mut problem = ContactProblem {
+                    count: n,
+                    separation,
+                    compliance: no_coupling,
+                    local: |i: usize, force: f64| hertz.compression(force, radius[i]),
+                };
+                let compliance = &mut problem.compliance;
                 // A pair that stays open by more than twice the deepest overlap (plus the
                 // cut-off) cannot close: its coupling is not looked up.
                 let deepest = separation[..n].iter().fold(0.0_f64, |m, &d| m.max(-d));
@@ -311,16 +323,9 @@ impl HybridMesh {
                         }
                     }
                 }
-                let problem = ContactProblem {
-                    count: n,
-                    separation,
-                    compliance,
-                    local: |i: usize, force: f64| hertz.compression(force, radius[i]),
-                };
-                problem.solve(warm)?
+                problem.solve_in_place(&mut out.solution, warm)?;
             }
-        };
-        out.solution = solution;
+        }
         self.forces(state, &position, out);
         Ok(())
     }
@@ -405,17 +410,21 @@ impl HybridMesh {
             if !solution.active[i] {
                 continue;
             }
-            // K = Σ_ab ∂δ_a/∂q · S_ab · ∂δ_b/∂qᵀ, S = (C_AA + diag u′)⁻¹.
+            // K = Σ_ab ∂δ_a/∂q · S_ab · ∂δ_b/∂qᵀ, S = (C_AA + diag u′)⁻¹: row a at once, as
+            // ∂δ_a/∂q ⊗ (Σ_b S_ab ∂δ_b/∂q).
+            let mut weighted = [0.0; COORDINATES];
             for j in 0..n {
                 let s = solution.stiffness[i][j];
                 if s == 0.0 {
                     continue;
                 }
-                let other = &candidates.pairs[j].gradient;
-                for (row, line) in stiffness.iter_mut().enumerate() {
-                    for (column, value) in line.iter_mut().enumerate() {
-                        *value += c.gradient[row] * s * other[column];
-                    }
+                for (slot, other) in weighted.iter_mut().zip(&candidates.pairs[j].gradient) {
+                    *slot += s * other;
+                }
+            }
+            for (line, own) in stiffness.iter_mut().zip(&c.gradient) {
+                for (value, w) in line.iter_mut().zip(&weighted) {
+                    *value += own * w;
                 }
             }
         }

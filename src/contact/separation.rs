@@ -61,6 +61,8 @@ pub struct GearConstants {
     pub rounding_centre: Vector2<f64>,
     /// Range of the polar angle (from +y toward +x, right flank) of the rounding's normal.
     pub rounding_normal_angles: (f64, f64),
+    /// 2π/z, rad (kept, not divided out per call).
+    pub angular_pitch: f64,
 }
 
 impl GearConstants {
@@ -82,6 +84,7 @@ impl GearConstants {
             tip_rounding_radius: if rounding.is_some() { gear.tip_rounding_radius } else { 0.0 },
             rounding_centre,
             rounding_normal_angles,
+            angular_pitch: TAU / f64::from(gear.teeth),
         }
     }
 
@@ -99,32 +102,35 @@ impl GearConstants {
 
     #[inline]
     fn angular_pitch(&self) -> f64 {
-        TAU / f64::from(self.teeth)
+        self.angular_pitch
     }
 
-    /// Centre of the tip rounding of tooth `tooth` on `side` in the housing frame, for the gear
-    /// turned counter-clockwise by `rotation` about `centre`.
+    /// (sin, cos) of the turn of tooth `tooth`'s frame into the housing frame, for the gear
+    /// turned counter-clockwise by `rotation`.
     #[inline]
-    fn rounding_centre_at(
-        &self,
-        side: Side,
-        tooth: i64,
-        rotation: f64,
-        centre: Vector2<f64>,
-    ) -> Vector2<f64> {
+    fn tooth_turn(&self, tooth: i64, rotation: f64) -> (f64, f64) {
+        (rotation + tooth as f64 * self.angular_pitch()).sin_cos()
+    }
+
+    /// Centre of the tip rounding of a tooth on `side` in the housing frame, for the tooth
+    /// frame turned by `turn` ([`Self::tooth_turn`]) about `centre`.
+    #[inline]
+    fn rounding_centre_at(&self, side: Side, turn: (f64, f64), centre: Vector2<f64>) -> Vector2<f64> {
         let local = match side {
             Side::Drive => Vector2::new(-self.rounding_centre.x, self.rounding_centre.y),
             Side::Coast => self.rounding_centre,
         };
-        let (sin, cos) = (rotation + tooth as f64 * self.angular_pitch()).sin_cos();
+        let (sin, cos) = turn;
         centre + Vector2::new(cos * local.x - sin * local.y, sin * local.x + cos * local.y)
     }
 
-    /// Whether the housing-frame normal `normal` of tooth `tooth`'s rounding lies on the arc.
+    /// Whether the housing-frame normal `normal` of the rounding of the tooth turned by `turn`
+    /// lies on the arc.
     #[inline]
-    fn normal_on_rounding(&self, side: Side, tooth: i64, rotation: f64, normal: Vector2<f64>) -> bool {
-        let (sin, cos) = (-(rotation + tooth as f64 * self.angular_pitch())).sin_cos();
-        let mut local = Vector2::new(cos * normal.x - sin * normal.y, sin * normal.x + cos * normal.y);
+    fn normal_on_rounding(&self, side: Side, turn: (f64, f64), normal: Vector2<f64>) -> bool {
+        // Back into the tooth frame: the turn inverted.
+        let (sin, cos) = turn;
+        let mut local = Vector2::new(cos * normal.x + sin * normal.y, -sin * normal.x + cos * normal.y);
         if side == Side::Drive {
             local.x = -local.x;
         }
@@ -224,10 +230,27 @@ pub(crate) fn fast_round(x: f64) -> f64 {
     }
 }
 
-/// `x` wrapped into (−π, π].
+/// The direction (cos, sin) of the tangent angle atan2(to_q) − sign·acos(r_b/d) of the tangent
+/// from Q to the base circle: the direction of Q turned by ∓β, cos β = r_b/d, sin β = tangent/d
+/// (no trigonometry; equal to round-off).
+#[inline]
+fn tangent_direction(
+    to_q: Vector2<f64>,
+    distance: f64,
+    tangent: f64,
+    base_radius: f64,
+    sign: f64,
+) -> Vector2<f64> {
+    let (cos, sin) = (base_radius / distance, sign * tangent / distance);
+    let unit = to_q / distance;
+    Vector2::new(cos * unit.x + sin * unit.y, cos * unit.y - sin * unit.x)
+}
+
+/// `x` wrapped into (−π, π] (up to the round-off of 1/(2π) right at ±π).
 #[inline]
 fn wrap_angle(x: f64) -> f64 {
-    x - TAU * fast_ceil((x + PI) / TAU) + TAU
+    const TURNS_PER_RADIAN: f64 = 1.0 / TAU;
+    x - TAU * fast_ceil((x + PI) * TURNS_PER_RADIAN) + TAU
 }
 
 /// The separation formulas of one gear pair.
@@ -352,18 +375,22 @@ impl SeparationModel {
             if p.tip_rounding_radius <= 0.0 {
                 return None;
             }
-            let q =
-                p.rounding_centre_at(side, pinion_tooth, position.pinion_rotation, position.pinion_centre);
+            let turn = p.tooth_turn(pinion_tooth, position.pinion_rotation);
+            let q = p.rounding_centre_at(side, turn, position.pinion_centre);
             let to_q = q - position.wheel_centre;
             let distance = to_q.norm();
             let tangent = (distance * distance - w.base_radius * w.base_radius).max(0.0).sqrt();
             let tangent_angle = to_q.y.atan2(to_q.x) - sign * (w.base_radius / distance).acos();
             let reference = line.centre_line_angle + PI - sign * line.pressure_angle;
             let roll = wheel_roll - sign * w.base_radius * wrap_angle(tangent_angle - reference);
+            // (NaN when Q is inside the base circle.)
+            if roll.is_nan() || roll <= 0.0 {
+                return None;
+            }
             let tangent_point = position.wheel_centre
-                + w.base_radius * Vector2::new(tangent_angle.cos(), tangent_angle.sin());
+                + w.base_radius * tangent_direction(to_q, distance, tangent, w.base_radius, sign);
             let normal = (tangent_point - q) / tangent;
-            if roll <= 0.0 || !p.normal_on_rounding(side, pinion_tooth, position.pinion_rotation, normal) {
+            if !p.normal_on_rounding(side, turn, normal) {
                 return None;
             }
             let r = p.tip_rounding_radius;
@@ -382,17 +409,21 @@ impl SeparationModel {
         if w.tip_rounding_radius <= 0.0 {
             return None;
         }
-        let q = w.rounding_centre_at(side, wheel_tooth, position.wheel_rotation, position.wheel_centre);
+        let turn = w.tooth_turn(wheel_tooth, position.wheel_rotation);
+        let q = w.rounding_centre_at(side, turn, position.wheel_centre);
         let to_q = q - position.pinion_centre;
         let distance = to_q.norm();
         let tangent = (distance * distance - p.base_radius * p.base_radius).max(0.0).sqrt();
         let tangent_angle = to_q.y.atan2(to_q.x) - sign * (p.base_radius / distance).acos();
         let reference = line.centre_line_angle - sign * line.pressure_angle;
         let roll = pinion_roll - sign * p.base_radius * wrap_angle(tangent_angle - reference);
-        let tangent_point =
-            position.pinion_centre + p.base_radius * Vector2::new(tangent_angle.cos(), tangent_angle.sin());
+        if roll.is_nan() || roll <= 0.0 {
+            return None;
+        }
+        let tangent_point = position.pinion_centre
+            + p.base_radius * tangent_direction(to_q, distance, tangent, p.base_radius, sign);
         let normal = (q - tangent_point) / tangent;
-        if roll <= 0.0 || !w.normal_on_rounding(side, wheel_tooth, position.wheel_rotation, -normal) {
+        if !w.normal_on_rounding(side, turn, -normal) {
             return None;
         }
         let r = w.tip_rounding_radius;
