@@ -40,8 +40,12 @@ impl HertzParameters {
     #[inline]
     pub fn compression(&self, force: f64, equivalent_radius: f64) -> (f64, f64) {
         let f = force.max(FORCE_FLOOR);
-        // a² itself: a enters only through a², h/a and ln(…/a).
-        let a2 = 4.0 * f * equivalent_radius / (PI * self.face_width * self.contact_modulus());
+        // a² itself: a enters only through a², h/a and ln(…/a); 1/E* directly, one division
+        // less on the way to the logarithm.
+        let [ep, ew] = self.youngs_modulus;
+        let [np, nw] = self.poisson_ratio;
+        let inverse_modulus = (1.0 - np * np) / ep + (1.0 - nw * nw) / ew;
+        let a2 = 4.0 * f * equivalent_radius * inverse_modulus / (PI * self.face_width);
         let mut value = 0.0;
         let mut slope = 0.0;
         // Two bodies of the same material and depth: one evaluation, twice (the usual case).
