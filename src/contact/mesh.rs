@@ -9,7 +9,7 @@ use super::hertz::HertzParameters;
 use super::separation::{ContactKind, PairPosition, SeparationModel, Side};
 use super::squeeze_film::{Lubricant, squeeze_force};
 use crate::config::{Config, ConfigError};
-use crate::fe::ComplianceTable;
+use crate::fe::{ComplianceTable, GridPoint};
 use crate::geometry::{Flank, GearDeviations, PairGeometry};
 use nalgebra::Vector2;
 
@@ -214,29 +214,37 @@ impl HybridMesh {
     }
 
     /// C_ij of the hybrid model: both gears' FE compliance between pair j's load and pair i's
-    /// response (zero beyond the FE sector).
+    /// response (zero beyond the FE sector), at the pairs' positions on the pinion's and the
+    /// wheel's grids.
     #[inline]
-    fn coupling(tables: &[ComplianceTable; 2], candidates: &Candidates, i: usize, j: usize) -> f64 {
+    fn coupling(
+        tables: &[ComplianceTable; 2],
+        candidates: &Candidates,
+        points: &[[GridPoint; 2]; MAX_CANDIDATES],
+        i: usize,
+        j: usize,
+    ) -> f64 {
         let (a, b) = (&candidates.pairs[i], &candidates.pairs[j]);
         let flank = |side: Side| if side == Side::Drive { Flank::Left } else { Flank::Right };
+        let (load_flank, response_flank) = (flank(b.side), flank(a.side));
         let pinion = tables[0]
-            .compliance_between(
-                flank(b.side),
+            .compliance_between_points(
+                load_flank,
                 b.pinion_tooth,
-                b.geometry.pinion_roll_length,
-                flank(a.side),
+                &points[j][0],
+                response_flank,
                 a.pinion_tooth,
-                a.geometry.pinion_roll_length,
+                &points[i][0],
             )
             .unwrap_or(0.0);
         let wheel = tables[1]
-            .compliance_between(
-                flank(b.side),
+            .compliance_between_points(
+                load_flank,
                 b.wheel_tooth,
-                b.geometry.wheel_roll_length,
-                flank(a.side),
+                &points[j][1],
+                response_flank,
                 a.wheel_tooth,
-                a.geometry.wheel_roll_length,
+                &points[i][1],
             )
             .unwrap_or(0.0);
         pinion + wheel
@@ -269,29 +277,52 @@ impl HybridMesh {
                 let c = &candidates.pairs[i];
                 previous[i] == (c.side, c.pinion_tooth, c.wheel_tooth)
             });
-        let warm = if same_pairs { Some(&out.solution) } else { None };
+        // The previous solution, in `out`, is the warm start; the solve overwrites it in place.
+        let warm = same_pairs;
 
         let mut separation = [0.0; MAX_CANDIDATES];
-        let mut compliance = [[0.0; MAX_CANDIDATES]; MAX_CANDIDATES];
         let mut radius = [0.0; MAX_CANDIDATES];
         for i in 0..n {
             separation[i] = candidates.pairs[i].separation;
             radius[i] = candidates.pairs[i].geometry.equivalent_radius;
         }
-        let solution = match &self.compliance {
+        let no_coupling = [[0.0; MAX_CANDIDATES]; MAX_CANDIDATES];
+        match &self.compliance {
             PairCompliance::ConstantPairStiffness(k) => {
-                for (i, row) in compliance.iter_mut().enumerate().take(n) {
+                let mut problem = ContactProblem {
+                    count: n,
+                    separation,
+                    compliance: no_coupling,
+                    local: |_: usize, _: f64| (0.0, 0.0),
+                };
+                for (i, row) in problem.compliance.iter_mut().enumerate().take(n) {
                     row[i] = 1.0 / k;
                 }
-                let problem =
-                    ContactProblem { count: n, separation, compliance, local: |_: usize, _: f64| (0.0, 0.0) };
-                problem.solve(warm)?
+                problem.solve_in_place(&mut out.solution, warm)?;
             }
             PairCompliance::Hybrid { tables, hertz } => {
+                let mut problem = ContactProblem {
+                    count: n,
+                    separation,
+                    compliance: no_coupling,
+                    local: |i: usize, force: f64| hertz.compression(force, radius[i]),
+                };
+                let compliance = &mut problem.compliance;
                 // A pair that stays open by more than twice the deepest overlap (plus the
                 // cut-off) cannot close: its coupling is not looked up.
                 let deepest = separation[..n].iter().fold(0.0_f64, |m, &d| m.max(-d));
                 let cutoff = self.coupling_cutoff + 2.0 * deepest;
+                // Each pair's position on both gears' grids, located once for all its terms.
+                let mut points = [[GridPoint::default(); 2]; MAX_CANDIDATES];
+                for i in 0..n {
+                    if separation[i] <= cutoff {
+                        let g = &candidates.pairs[i].geometry;
+                        points[i] = [
+                            tables[0].grid_point(g.pinion_roll_length),
+                            tables[1].grid_point(g.wheel_roll_length),
+                        ];
+                    }
+                }
                 for i in 0..n {
                     if separation[i] > cutoff {
                         compliance[i][i] = 1.0;
@@ -301,22 +332,15 @@ impl HybridMesh {
                     // lower triangle is the mirror of the upper one.
                     for j in i..n {
                         if separation[j] <= cutoff {
-                            let value = Self::coupling(tables, candidates, i, j);
+                            let value = Self::coupling(tables, candidates, &points, i, j);
                             compliance[i][j] = value;
                             compliance[j][i] = value;
                         }
                     }
                 }
-                let problem = ContactProblem {
-                    count: n,
-                    separation,
-                    compliance,
-                    local: |i: usize, force: f64| hertz.compression(force, radius[i]),
-                };
-                problem.solve(warm)?
+                problem.solve_in_place(&mut out.solution, warm)?;
             }
-        };
-        out.solution = solution;
+        }
         self.forces(state, &position, out);
         Ok(())
     }
@@ -401,17 +425,21 @@ impl HybridMesh {
             if !solution.active[i] {
                 continue;
             }
-            // K = Σ_ab ∂δ_a/∂q · S_ab · ∂δ_b/∂qᵀ, S = (C_AA + diag u′)⁻¹.
+            // K = Σ_ab ∂δ_a/∂q · S_ab · ∂δ_b/∂qᵀ, S = (C_AA + diag u′)⁻¹: row a at once, as
+            // ∂δ_a/∂q ⊗ (Σ_b S_ab ∂δ_b/∂q).
+            let mut weighted = [0.0; COORDINATES];
             for j in 0..n {
                 let s = solution.stiffness[i][j];
                 if s == 0.0 {
                     continue;
                 }
-                let other = &candidates.pairs[j].gradient;
-                for (row, line) in stiffness.iter_mut().enumerate() {
-                    for (column, value) in line.iter_mut().enumerate() {
-                        *value += c.gradient[row] * s * other[column];
-                    }
+                for (slot, other) in weighted.iter_mut().zip(&candidates.pairs[j].gradient) {
+                    *slot += s * other;
+                }
+            }
+            for (line, own) in stiffness.iter_mut().zip(&c.gradient) {
+                for (value, w) in line.iter_mut().zip(&weighted) {
+                    *value += own * w;
                 }
             }
         }
