@@ -251,7 +251,7 @@ impl<L: Fn(usize, f64) -> (f64, f64)> ContactProblem<L> {
         // local term monotone), linearly at the rate of the coupling between pairs.
         self.gauss_seidel(&mut force, &mut active)?;
         self.gaps(&force, &mut gap, &mut slope);
-        self.finish(force, gap, slope, active, MAX_ITERATIONS)
+        self.finish(force, gap, slope, active, MAX_ITERATIONS, solution)
     }
 
     /// Projected nonlinear Gauss–Seidel from `force`: each pair in turn gets the force ≥ 0 that
