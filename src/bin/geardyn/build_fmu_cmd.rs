@@ -11,17 +11,19 @@ pub struct Args {
     /// Where to write the archive.
     #[arg(long, default_value = DEFAULT_OUTPUT)]
     out: PathBuf,
-    /// Print nothing on success.
-    #[arg(long)]
-    quiet: bool,
+    #[command(flatten)]
+    output: crate::progress::Output,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
     let config = crate::load_config(args.config.as_deref())?;
     let library = builder::default_library().map_err(|e| e.to_string())?;
-    builder::build_fmu(&config, &library, &args.out).map_err(|e| e.to_string())?;
-    if !args.quiet {
-        println!("wrote {}", args.out.display());
-    }
+    let spinner = args.output.spinner("building the FMU");
+    let built = builder::build_fmu(&config, &library, &args.out).map_err(|e| e.to_string());
+    spinner.finish_and_clear();
+    built?;
+    let bytes = std::fs::metadata(&args.out).map_err(|e| format!("{}: {e}", args.out.display()))?.len();
+    args.output.json(&serde_json::json!({ "fmu": args.out.display().to_string(), "bytes": bytes }))?;
+    args.output.say(format_args!("wrote {}", args.out.display()));
     Ok(())
 }

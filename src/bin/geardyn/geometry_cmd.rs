@@ -14,9 +14,9 @@ pub struct GeometryArgs {
     /// Configuration file (TOML); the FZG C pair when omitted.
     #[arg(long)]
     config: Option<PathBuf>,
-    /// Print the derived quantities as one JSON object (SI units, named in the keys).
-    #[arg(long)]
-    json: bool,
+    /// `--json`: the derived quantities as one JSON object (SI units, named in the keys).
+    #[command(flatten)]
+    output: crate::progress::Output,
     /// Folder for the drawings of the pair in mesh (PNG and SVG).
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -39,16 +39,14 @@ pub fn run(args: &GeometryArgs) -> Result<(), String> {
     let [pinion_deviations, wheel_deviations] = deviations;
     let figure = MeshFigure { pair: &pair, deviations: [pinion_deviations?, wheel_deviations?] };
     let summary = pair.summary();
-    if args.json {
+    if args.output.json {
         println!("{}", serde_json::to_string(&summary).map_err(|e| e.to_string())?);
-    } else {
+    } else if args.output.prose() {
         print_table(&summary)?;
     }
     let written = plot::save(&figure, &args.out, "geometry").map_err(|e| e.to_string())?;
-    if !args.json {
-        for path in written {
-            println!("wrote {}", path.display());
-        }
+    for path in written {
+        args.output.say(format_args!("wrote {}", path.display()));
     }
     Ok(())
 }

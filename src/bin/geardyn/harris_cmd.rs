@@ -30,13 +30,18 @@ pub struct Args {
     /// Samples over the mesh cycle.
     #[arg(long, default_value_t = 60)]
     pub samples: usize,
+    #[command(flatten)]
+    pub output: crate::progress::Output,
 }
 
 pub fn run(args: &Args) -> Result<(), String> {
     if !(args.max_torque.is_finite() && args.max_torque > 0.0) || args.steps == 0 {
         return Err(format!("--max-torque {} and --steps {} must be positive", args.max_torque, args.steps));
     }
-    let (config, pair, base) = crate::quasi_static_cmd::build_mesh(args.config.as_ref())?;
+    let spinner = args.output.spinner("FE compliance of both gears");
+    let built = crate::quasi_static_cmd::build_mesh(args.config.as_ref());
+    spinner.finish_and_clear();
+    let (config, pair, base) = built?;
     let folder = crate::output_folder(&args.out)?;
     let base_folder = args.config.as_ref().and_then(|p| p.parent()).unwrap_or(Path::new("."));
     let rolls = cycle_rolls(&pair, args.samples);
@@ -44,6 +49,8 @@ pub fn run(args: &Args) -> Result<(), String> {
         (1..=args.steps).map(|i| args.max_torque * i as f64 / args.steps as f64).collect();
     let mut text = String::from("relief_m,torque_n_m,te_peak_to_peak_m,mean_mesh_stiffness_n_per_m\n");
     let mut series = Vec::new();
+    let mut json_series = Vec::new();
+    let progress = args.output.bar((args.relief_um.len() * torques.len()) as u64, "relief × torque");
     for &relief in &args.relief_um {
         let mut relieved = config.clone();
         for gear in [&mut relieved.pinion, &mut relieved.wheel] {
@@ -71,9 +78,16 @@ pub fn run(args: &Args) -> Result<(), String> {
                 summary.mean_mesh_stiffness
             );
             line.push((torque, summary.te_peak_to_peak * 1e6));
+            progress.inc(1);
         }
+        json_series.push(serde_json::json!({
+            "relief_m": relief * 1e-6,
+            "torque_n_m": torques,
+            "te_peak_to_peak_m": line.iter().map(|(_, te)| te * 1e-6).collect::<Vec<_>>(),
+        }));
         series.push((format!("C_a = {relief} µm"), line));
     }
+    progress.finish_and_clear();
     let path = folder.join("harris.csv");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     let y = padded_range(series.iter().flat_map(|(_, p)| p.iter().map(|q| q.1)));
@@ -88,7 +102,14 @@ pub fn run(args: &Args) -> Result<(), String> {
         },
         series,
     };
-    let [png, _] = plot::save(&figure, &folder, "harris").map_err(|e| e.to_string())?;
-    println!("{}\n{}", path.display(), png.display());
+    let [png, svg] = plot::save(&figure, &folder, "harris").map_err(|e| e.to_string())?;
+    let written = [path, png, svg];
+    args.output.json(&serde_json::json!({
+        "reliefs": json_series,
+        "files": crate::progress::paths(&written),
+    }))?;
+    for path in &written {
+        args.output.say(format_args!("wrote {}", path.display()));
+    }
     Ok(())
 }

@@ -6,7 +6,11 @@ mod fmu_importer;
 mod geometry_cmd;
 mod harris_cmd;
 mod mesh_cmd;
+mod progress;
 mod quasi_static_cmd;
+mod simulate_cmd;
+mod sweep_cmd;
+mod timeseries;
 
 use clap::{Parser, Subcommand};
 use geardyn::config::Config;
@@ -34,6 +38,12 @@ enum Command {
     QuasiStatic(quasi_static_cmd::Args),
     /// Harris map: TE peak-to-peak against torque for several tip relief amounts.
     Harris(harris_cmd::Args),
+    /// A dynamic run of the library model (no FMU): CSV, plots of TE, spectra, bearing forces
+    /// and orbits, and the real-time factor.
+    Simulate(simulate_cmd::Args),
+    /// Steady RMS dynamic TE, dynamic factor and contact loss against the pinion speed (rpm), on
+    /// all cores; `--down` for up and down continuation branches.
+    Sweep(sweep_cmd::Args),
 }
 
 /// The configuration of a `--config` option, or the embedded default.
@@ -59,6 +69,8 @@ fn main() -> ExitCode {
         Command::Mesh(args) => mesh_cmd::run(&args),
         Command::QuasiStatic(args) => quasi_static_cmd::run(&args),
         Command::Harris(args) => harris_cmd::run(&args),
+        Command::Simulate(args) => simulate_cmd::run(args),
+        Command::Sweep(args) => sweep_cmd::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,12 +16,18 @@ pub struct MeshArgs {
     /// Magnification of the displacements; 0 scales the largest to 3 % of the tip radius.
     #[arg(long, default_value_t = 0.0)]
     scale: f64,
+    #[command(flatten)]
+    output: crate::progress::Output,
 }
 
 pub fn run(args: &MeshArgs) -> Result<(), String> {
     let config = load_config(args.config.as_ref())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
-    let gears = pair_compliance(&config).map_err(|e| e.to_string())?;
+    let spinner = args.output.spinner("FE compliance of both gears");
+    let gears = pair_compliance(&config).map_err(|e| e.to_string());
+    spinner.finish_and_clear();
+    let gears = gears?;
+    let mut summaries = serde_json::Map::new();
     for (name, gear) in ["pinion", "wheel"].iter().zip(&gears) {
         let mesh = &gear.sector.mesh;
         let u = &gear.middle_load_displacement;
@@ -39,7 +45,19 @@ pub fn run(args: &MeshArgs) -> Result<(), String> {
         std::fs::write(&svg, mesh_svg(mesh, Some((u, scale)), true))
             .map_err(|e| format!("cannot write {}: {e}", svg.display()))?;
         let t = gear.times;
-        println!(
+        summaries.insert(
+            name.to_string(),
+            serde_json::json!({
+                "elements": mesh.elements.len(),
+                "free_dofs": gear.dofs,
+                "nodes": mesh.nodes.len(),
+                "largest_unit_load_displacement_m_per_n": largest,
+                "displacement_scale": scale,
+                "fe_time_s": (t.mesh + t.assembly + t.symbolic + t.numeric + t.solves + t.tables).as_secs_f64(),
+                "files": crate::progress::paths(&[png.clone(), svg.clone(), close_up.clone()]),
+            }),
+        );
+        args.output.say(format_args!(
             "{name}: {} elements, {} free DOF; unit load at mid-flank, displacements ×{scale:.3e}; \
              mesh {:.1} ms, assembly {:.1} ms, factorisation {:.1} ms, solves {:.1} ms, tables {:.1} ms → {}",
             mesh.elements.len(),
@@ -50,7 +68,7 @@ pub fn run(args: &MeshArgs) -> Result<(), String> {
             t.solves.as_secs_f64() * 1e3,
             t.tables.as_secs_f64() * 1e3,
             png.display()
-        );
+        ));
     }
-    Ok(())
+    args.output.json(&serde_json::Value::Object(summaries))
 }

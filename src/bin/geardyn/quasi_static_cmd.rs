@@ -5,7 +5,7 @@
 use geardyn::analysis::{QuasiStaticPoint, mesh_cycle, summarise};
 use geardyn::contact::{HybridMesh, Side};
 use geardyn::geometry::PairGeometry;
-use geardyn::plot::{self, Axes, Figure, PALETTE, PlotError, plot_error};
+use geardyn::plot::{self, Axes, Figure, PALETTE, PlotError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::fmt::Write as _;
@@ -16,9 +16,6 @@ pub struct Args {
     /// Pinion torques, N·m, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "200")]
     pub torque: Vec<f64>,
-    /// Print a JSON summary per torque on stdout.
-    #[arg(long)]
-    pub json: bool,
     /// Configuration file (TOML); the FZG C pair when omitted.
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -28,6 +25,9 @@ pub struct Args {
     /// Samples over the mesh cycle.
     #[arg(long, default_value_t = 120)]
     pub samples: usize,
+    /// `--json`: one object whose `torques` holds a summary per torque.
+    #[command(flatten)]
+    pub output: crate::progress::Output,
 }
 
 /// A figure of labelled polylines on one panel.
@@ -122,7 +122,11 @@ pub fn run(args: &Args) -> Result<(), String> {
     if args.torque.is_empty() || args.torque.iter().any(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(format!("--torque needs positive values, got {:?}", args.torque));
     }
-    let (_, pair, mesh) = build_mesh(args.config.as_ref())?;
+    let spinner = args.output.spinner("FE compliance of both gears");
+    let built = build_mesh(args.config.as_ref());
+    spinner.finish_and_clear();
+    let (_, pair, mesh) = built?;
+    let progress = args.output.bar(args.torque.len() as u64, "torques");
     let folder = crate::output_folder(&args.out)?;
     let rolls = cycle_rolls(&pair, args.samples);
     let mut summaries = Vec::new();
@@ -147,7 +151,10 @@ pub fn run(args: &Args) -> Result<(), String> {
             "mean_mesh_stiffness_n_per_m": summary.mean_mesh_stiffness,
             "csv": path.display().to_string(),
         }));
+        progress.inc(1);
     }
+    progress.finish_and_clear();
+    let mut plots = Vec::new();
     let x = padded_range(rolls.iter().map(|r| r * 1e3));
     for (stem, title, y_label, series) in [
         ("quasi_static_te", "Loaded static transmission error", "TE (µm)", te_series),
@@ -165,14 +172,12 @@ pub fn run(args: &Args) -> Result<(), String> {
             },
             series,
         };
-        plot::save(&figure, &folder, stem).map_err(|e| e.to_string())?;
+        plots.extend(plot::save(&figure, &folder, stem).map_err(|e| e.to_string())?);
     }
-    if args.json {
-        let text = serde_json::to_string_pretty(&serde_json::json!({ "torques": summaries }))
-            .map_err(plot_error)
-            .map_err(|e| e.to_string())?;
-        println!("{text}");
-    } else {
+    let plots: Vec<PathBuf> = plots;
+    args.output
+        .json(&serde_json::json!({ "torques": summaries, "plots": crate::progress::paths(&plots) }))?;
+    if args.output.prose() {
         for s in &summaries {
             println!(
                 "{} N·m: TE_pp {:.4} µm, mean mesh stiffness {:.2} N/µm",
