@@ -18,7 +18,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 #[derive(clap::Args)]
 pub struct Args {
     /// Pinion (input) speeds in rpm: A:B:N is N speeds evenly from A to B, inclusive.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     speed: String,
     /// Load torque at the output hub, N·m [default: operating_point.load_torque].
     #[arg(long, allow_hyphen_values = true)]
