@@ -1,0 +1,96 @@
+"""examples/dask_sweep.py on a dask.distributed LocalCluster of 2 worker processes: the same
+numbers as the serial local run, to the bit (the FMU is deterministic), and physical trends."""
+
+from __future__ import annotations
+
+import csv
+import sys
+
+import fmpy
+import pytest
+
+from conftest import REPO_ROOT
+
+sys.path.insert(0, str(REPO_ROOT / "examples"))
+
+import dask_sweep  # noqa: E402
+
+SPEEDS = [104.72, 157.08]  # rad/s: 1000 and 1500 rpm
+TORQUES = [150.0, 300.0]  # N·m
+RELIEFS = [0.0, 20e-6]  # m
+# 0.04 s is 16 to 24 mesh cycles; 1e-4 s steps keep each case well under a second.
+SETTINGS = dask_sweep.Settings(stop_time_s=0.04, communication_step_s=1e-4)
+
+
+@pytest.fixture(scope="module")
+def results(fmu_path):
+    from dask.distributed import Client, LocalCluster
+
+    cases = dask_sweep.grid(SPEEDS, TORQUES, RELIEFS)
+    local = dask_sweep.run(cases, None, fmu_path, SETTINGS)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            distributed = dask_sweep.run(cases, client, fmu_path, SETTINGS)
+            uploaded = dask_sweep.run(cases[:2], client, fmu_path, SETTINGS, upload=True)
+    return cases, local, distributed, uploaded
+
+
+def test_the_cluster_gives_the_local_numbers_to_the_bit(results):
+    cases, local, distributed, uploaded = results
+    assert len(local) == len(distributed) == len(cases) == 8
+    for here, there in zip(local, distributed):
+        # == on floats: bitwise equal (no NaN can pass).
+        assert here == there
+    assert uploaded == local[:2]
+    assert all(r["settled_samples"] == 301 for r in local)
+
+
+def test_mean_te_follows_the_load(results):
+    """Below contact loss the mesh is a spring: the mean TE is F/k̄, proportional to the torque
+    (doubling it doubles the mean TE, to within the few per cent that the tangent stiffness's
+    change with load and the friction torque make)."""
+    cases, local, _, _ = results
+    by_case = {(c.input_speed_rad_per_s, c.load_torque_n_m, c.tip_relief_m): r for c, r in zip(cases, local)}
+    for speed in SPEEDS:
+        for relief in RELIEFS:
+            light = by_case[(speed, 150.0, relief)]["mean_transmission_error_m"]
+            heavy = by_case[(speed, 300.0, relief)]["mean_transmission_error_m"]
+            assert heavy / light == pytest.approx(2.0, rel=0.1), (speed, relief, light, heavy)
+
+
+def _fidelity(fmu_path) -> str:
+    md = fmpy.read_model_description(str(fmu_path))
+    variable = next(v for v in md.modelVariables if v.name == "fidelity")
+    return next(item.name for item in variable.declaredType.items if int(item.value) == int(variable.start))
+
+
+def test_tip_relief_changes_the_te(results, fmu_path):
+    """20 µm of tip relief softens the engagement of each pair: the peak-to-peak TE changes by
+    0.1 µm or more (a Harris map's scale). The `iso` rung models no relief (the stiffness of
+    ISO 6336-1 has none): while the FMU runs it, the TE must be exactly unchanged and the test is
+    reported as an expected failure; it becomes a plain check once the default fidelity models
+    relief."""
+    cases, local, _, _ = results
+    by_case = {(c.input_speed_rad_per_s, c.load_torque_n_m, c.tip_relief_m): r for c, r in zip(cases, local)}
+    changes = [
+        abs(by_case[(s, t, 20e-6)]["te_peak_to_peak_m"] - by_case[(s, t, 0.0)]["te_peak_to_peak_m"])
+        for s in SPEEDS
+        for t in TORQUES
+    ]
+    if _fidelity(fmu_path) == "iso":
+        assert changes == [0.0] * len(changes), "the iso rung now sees the relief: drop this branch"
+        pytest.xfail("the FMU's default fidelity is still iso, which has no tip relief")
+    assert min(changes) > 1e-7, changes
+
+
+def test_the_script_writes_its_csv(fmu_path, tmp_path):
+    out = tmp_path / "sweep.csv"
+    code = dask_sweep.main(
+        [str(fmu_path), "--speeds", "157.08", "--torques", "300", "--reliefs-um", "0,20",
+         "--stop-time", "0.01", "--out", str(out)]
+    )
+    assert code == 0
+    with open(out, newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    assert rows[0][:3] == ["input_speed [rad/s]", "load_torque [N·m]", "pinion.tip_relief.amount [m]"]
+    assert len(rows) == 3
