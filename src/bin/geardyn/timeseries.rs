@@ -241,15 +241,20 @@ impl Frequencies {
     }
 }
 
-/// A spectrum chart up to 10.5 mesh harmonics with the frequencies marked.
+/// A spectrum chart up to 10.5 mesh harmonics with the frequencies marked (and given in the
+/// title after `what`).
 fn spectrum_chart(
-    title: &str,
+    what: &str,
     y_label: &str,
     signals: &[(String, Vec<f64>)],
     sample_interval: f64,
     frequencies: &Frequencies,
 ) -> LineChart {
-    let mut chart = LineChart::new(title, "frequency [Hz]", y_label);
+    let title = format!(
+        "{what} (mesh frequency f_m = {:.1} Hz; bearing f_vc {:.1}, {:.1} Hz)",
+        frequencies.mesh, frequencies.varying_compliance[0], frequencies.varying_compliance[1]
+    );
+    let mut chart = LineChart::new(&title, "frequency [Hz]", y_label);
     let mut top = 10.5 * frequencies.mesh;
     for (label, signal) in signals {
         let spectrum = amplitude_spectrum(signal, sample_interval);
@@ -299,25 +304,14 @@ pub fn plots(
     written.extend(save_chart(&chart, "transmission_error")?);
 
     let te = vec![(String::new(), micrometres(record.column("transmission_error", from)))];
-    let chart = spectrum_chart(
-        &format!(
-            "Spectrum of the transmission error (mesh frequency f_m = {:.1} Hz; bearing f_vc {:.1}, {:.1} Hz)",
-            frequencies.mesh, frequencies.varying_compliance[0], frequencies.varying_compliance[1]
-        ),
-        "amplitude [µm]",
-        &te,
-        step,
-        frequencies,
-    );
+    let chart =
+        spectrum_chart("Spectrum of the transmission error", "amplitude [µm]", &te, step, frequencies);
     written.extend(save_chart(&chart, "transmission_error_spectrum")?);
 
     let forces: Vec<(String, Vec<f64>)> =
         (1..=4).map(|k| (format!("bearing {k}"), record.bearing_force(k, from))).collect();
     let chart = spectrum_chart(
-        &format!(
-            "Spectra of the bearing force magnitudes (f_m = {:.1} Hz; f_vc {:.1}, {:.1} Hz)",
-            frequencies.mesh, frequencies.varying_compliance[0], frequencies.varying_compliance[1]
-        ),
+        "Spectra of the bearing force magnitudes",
         "amplitude [N]",
         &forces,
         step,
