@@ -7,6 +7,3 @@ pub mod spectrum;
 pub use quasi_static::{
     CycleSummary, QuasiStaticError, QuasiStaticPoint, equilibrium, mesh_cycle, summarise,
 };
-
-#[cfg(test)]
-mod quasi_static_tests;

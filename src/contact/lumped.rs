@@ -1,6 +1,8 @@
-//! The lumped mesh: ISO 6336-1 stiffness over the mesh cycle, backlash with contact loss,
-//! viscous mesh damping and smoothed Coulomb friction at the contact points of the rigid
-//! involute pair. This is the `iso` rung of the fidelity ladder (MODEL.md §7).
+//! The lumped mesh: a stiffness law over the mesh cycle, backlash with contact loss, viscous
+//! mesh damping and smoothed Coulomb friction at the contact points of the rigid involute pair.
+//! Two rungs of the fidelity ladder (MODEL.md §7) share it: `iso` (ISO 6336-1 stiffness, linear
+//! in the compression) and `tabulated` (the hybrid mesh's quasi-static force over pinion angle ×
+//! compression, [`MeshTable`]).
 //!
 //! The mesh deflection is the approach of the drive flanks along the line of action,
 //! d = r_bp·θp − r_bw·θw (MODEL.md §9, zero for the rigid unloaded pair in drive contact):
@@ -8,7 +10,8 @@
 
 use crate::config::{Config, ConfigError};
 use crate::contact::iso6336::iso_stiffness;
-use crate::contact::{MeshEvaluation, MeshState};
+use crate::contact::tabulated::MeshTable;
+use crate::contact::{MeshEvaluation, MeshState, Side};
 use crate::geometry::PairGeometry;
 use std::f64::consts::TAU;
 
@@ -60,9 +63,27 @@ pub struct MeshForces {
     pub friction_power: f64,
 }
 
+/// How the elastic mesh force follows from the compression.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MeshLaw {
+    /// ISO 6336-1: k(phase)·compression with the single- and double-contact stiffness.
+    Iso,
+    /// The hybrid mesh's quasi-static force W(pinion angle, compression), both sides.
+    Tabulated(Box<MeshTable>),
+}
+
 /// The lumped mesh model of one gear pair.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LumpedMesh {
+    law: MeshLaw,
+    /// Mesh cycles between θp = 0 and the entry of a pair at A (the cycle weights of the
+    /// friction are counted from A): 0 for `iso`, whose cycle begins at θp = 0 (choice of that
+    /// rung); for `tabulated`, where θp = 0 puts pinion tooth 0 at the pitch point (the hybrid
+    /// convention), (ρ_A − ρ_C)/p_b.
+    phase_offset: f64,
+    /// θ* such that the coast mesh at θp is the drive mesh at θ* − θp mirrored about the centre
+    /// line (`tabulated`): −π − 2ρ₀, ρ₀ the pinion tooth frame's rotation at θp = 0.
+    coast_mirror_angle: f64,
     base_radius: [f64; 2],
     base_pitch: f64,
     pinion_teeth: f64,
@@ -121,6 +142,9 @@ impl LumpedMesh {
         // Mean over the cycle: (2 − ε)·k_single + (ε − 1)·k_double = c_γα·b.
         let double = (mean - (2.0 - contact_ratio) * single) / (contact_ratio - 1.0);
         Ok(LumpedMesh {
+            law: MeshLaw::Iso,
+            phase_offset: 0.0,
+            coast_mirror_angle: 0.0,
             base_radius: pair.base_radius,
             base_pitch: pair.base_pitch,
             pinion_teeth: f64::from(config.pinion.teeth),
@@ -138,7 +162,34 @@ impl LumpedMesh {
         })
     }
 
-    /// Mean mesh stiffness c_γα·b, N/m.
+    /// The `tabulated` mesh: the force law of `table` (built from the hybrid mesh of the same
+    /// configuration), friction at the rigid contact points and damping ratio ζ relative to
+    /// the table's mean stiffness and `equivalent_mass` (kg) as for `iso`.
+    pub fn tabulated(
+        config: &Config,
+        geometry: &PairGeometry,
+        equivalent_mass: f64,
+        table: MeshTable,
+    ) -> Result<Self, ConfigError> {
+        let mut mesh = Self::new(config, geometry, equivalent_mass)?;
+        let relations = &geometry.relations;
+        let pitch_point_roll = relations.base_radius[0] * relations.operating_pressure_angle.tan();
+        mesh.phase_offset = (mesh.entry_roll_length - pitch_point_roll) / relations.base_pitch;
+        mesh.coast_mirror_angle =
+            -std::f64::consts::PI - 2.0 * geometry.rigid_mesh_rotations(pitch_point_roll)[0];
+        mesh.mean_stiffness = table.mean_stiffness();
+        mesh.damping = 2.0 * config.mesh.damping_ratio * (mesh.mean_stiffness * equivalent_mass).sqrt();
+        mesh.law = MeshLaw::Tabulated(Box::new(table));
+        Ok(mesh)
+    }
+
+    /// The stiffness law.
+    pub fn law(&self) -> &MeshLaw {
+        &self.law
+    }
+
+    /// Mean mesh stiffness, N/m: c_γα·b for `iso`, the table's mean at the reference torque
+    /// for `tabulated`.
     pub fn mean_stiffness(&self) -> f64 {
         self.mean_stiffness
     }
@@ -180,7 +231,7 @@ impl LumpedMesh {
 
     /// Position in the mesh cycle, signed, in (−½, ½]: 0 where a new pair enters at A.
     fn mesh_phase(&self, pinion_angle: f64) -> f64 {
-        wrap_half(pinion_angle * self.pinion_teeth / TAU)
+        wrap_half(pinion_angle * self.pinion_teeth / TAU - self.phase_offset)
     }
 
     /// Weights of the cycle at a phase: (stiffness weight w ∈ [0, 1] of the double-contact
@@ -195,8 +246,12 @@ impl LumpedMesh {
         (rise * fall, rise * (1.0 - 0.5 * fall))
     }
 
-    /// Mesh stiffness at a pinion angle when the flanks are in contact, N/m.
+    /// Mesh stiffness at a pinion angle when the flanks are in contact, N/m (`tabulated`: the
+    /// drive side's at the table's reference torque).
     pub fn stiffness_at(&self, pinion_angle: f64) -> f64 {
+        if let MeshLaw::Tabulated(table) = &self.law {
+            return table.reference_stiffness(pinion_angle);
+        }
         let (weight, _) = self.cycle_weights(self.mesh_phase(pinion_angle));
         self.single_pair_stiffness + (self.double_contact_stiffness - self.single_pair_stiffness) * weight
     }
@@ -221,23 +276,55 @@ impl LumpedMesh {
         let coast_compression =
             -self.normal_backlash - deflection + project(state.centre_offset, coast_normal);
         // Coast flanks mesh in the mirrored cycle (choice: the phase offset between the two
-        // flank sides, set by the tooth thicknesses, is not modelled in this rung).
-        let drive = drive_compression > 0.0;
-        let coast = !drive && coast_compression > 0.0;
-        if !(drive || coast) {
-            return MeshForces { deflection, ..MeshForces::default() };
-        }
+        // flank sides, set by the tooth thicknesses, is not modelled in the friction weights;
+        // the tabulated force law has each side's own).
+        let (drive, tabulated) = match &self.law {
+            MeshLaw::Iso => {
+                let drive = drive_compression > 0.0;
+                if !(drive || coast_compression > 0.0) {
+                    return MeshForces { deflection, ..MeshForces::default() };
+                }
+                (drive, None)
+            }
+            MeshLaw::Tabulated(table) => {
+                let on_drive = table.force(Side::Drive, state.pinion_angle, drive_compression);
+                if drive_compression > on_drive.unloaded_compression {
+                    (true, Some(on_drive))
+                } else {
+                    let on_coast = table.force(Side::Coast, state.pinion_angle, coast_compression);
+                    let coast_contact = coast_compression > on_coast.unloaded_compression;
+                    if !coast_contact {
+                        return MeshForces { deflection, ..MeshForces::default() };
+                    }
+                    (false, Some(on_coast))
+                }
+            }
+        };
         let phase = self.mesh_phase(state.pinion_angle);
-        let phase = if drive { phase } else { wrap_half(-phase) };
+        let phase = match (drive, tabulated) {
+            (true, _) => phase,
+            (false, None) => wrap_half(-phase),
+            // The coast mesh at θp is the drive mesh at θ* − θp mirrored.
+            (false, Some(_)) => self.mesh_phase(self.coast_mirror_angle - state.pinion_angle),
+        };
         let (weight, entering_share) = self.cycle_weights(phase);
-        let stiffness = self.single_pair_stiffness
-            + (self.double_contact_stiffness - self.single_pair_stiffness) * weight;
+        let stiffness = match tabulated {
+            None => {
+                self.single_pair_stiffness
+                    + (self.double_contact_stiffness - self.single_pair_stiffness) * weight
+            }
+            Some(law) => law.stiffness,
+        };
         // Drive contact pushes the wheel forward; coast contact pushes it back.
         let side = if drive { 1.0 } else { -1.0 };
         let normal = if drive { drive_normal } else { coast_normal };
         let compression = if drive { drive_compression } else { coast_compression };
         let compression_rate = side * deflection_rate + project(state.centre_offset_rate, normal);
-        let normal_force = (stiffness * compression + self.damping * compression_rate).max(0.0);
+        let elastic = match tabulated {
+            None => stiffness * compression,
+            Some(law) => law.force,
+        };
+        let normal_force = (elastic + self.damping * compression_rate).max(0.0);
         if normal_force == 0.0 {
             return MeshForces { deflection, compression, ..MeshForces::default() };
         }

@@ -36,6 +36,18 @@ impl PairCompliance {
         };
         Ok(PairCompliance::Hybrid { tables: Box::new([pinion.table, wheel.table]), hertz })
     }
+
+    /// The hybrid compliance from FE tables computed before (the FMU's resources), with the
+    /// local Hertz term of the configured material and face width; nothing is recomputed.
+    pub fn hybrid_from_tables(config: &Config, tables: crate::fe::PairComplianceTables) -> Self {
+        let hertz = HertzParameters {
+            face_width: config.face_width,
+            youngs_modulus: [config.material.youngs_modulus; 2],
+            poisson_ratio: [config.material.poisson_ratio; 2],
+            reference_depth: [tables.pinion.reference_depth, tables.wheel.reference_depth],
+        };
+        PairCompliance::Hybrid { tables: Box::new([tables.pinion, tables.wheel]), hertz }
+    }
 }
 
 /// Coordinates q = (x_p, y_p, θp, x_w, y_w, θw) and their rates (MODEL.md §1): centre
@@ -170,13 +182,22 @@ impl HybridMesh {
     /// The hybrid mesh of a configuration: geometry, deviations (a measured profile relative
     /// to `base_folder`), both gears' FE compliance and the local Hertz term.
     pub fn from_config(config: &Config, base_folder: &std::path::Path) -> Result<Self, String> {
+        let compliance = PairCompliance::hybrid_from_config(config)?;
+        Self::from_config_with_compliance(config, base_folder, compliance)
+    }
+
+    /// As [`Self::from_config`] with a given compliance (e.g. [`PairCompliance::hybrid_from_tables`]).
+    pub fn from_config_with_compliance(
+        config: &Config,
+        base_folder: &std::path::Path,
+        compliance: PairCompliance,
+    ) -> Result<Self, String> {
         let pair = PairGeometry::from_config(config).map_err(|e| e.to_string())?;
         let deviations = [crate::geometry::GearRole::Pinion, crate::geometry::GearRole::Wheel]
             .map(|role| GearDeviations::from_config(config, &pair, role, base_folder));
         let [pinion_deviations, wheel_deviations] = deviations;
         let deviations =
             [pinion_deviations.map_err(|e| e.to_string())?, wheel_deviations.map_err(|e| e.to_string())?];
-        let compliance = PairCompliance::hybrid_from_config(config)?;
         HybridMesh::new(config, &pair, deviations, compliance).map_err(|e| e.to_string())
     }
 

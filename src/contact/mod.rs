@@ -22,6 +22,8 @@ pub mod lumped;
 pub mod mesh;
 pub mod separation;
 pub mod squeeze_film;
+pub mod static_equilibrium;
+pub mod tabulated;
 
 pub use candidates::{COORDINATES, Candidate, Candidates, MAX_CANDIDATES, find_candidates};
 pub use complementarity::{ContactProblem, ContactSolution, SolveError};
@@ -29,5 +31,9 @@ pub use hertz::HertzParameters;
 pub use mesh::{HybridMesh, MeshEvaluation, MeshState, PairCompliance, PairContact};
 pub use separation::{ContactKind, PairPosition, Separation, SeparationModel, Side};
 
+#[cfg(test)]
+mod static_equilibrium_tests;
+#[cfg(test)]
+mod tabulated_tests;
 #[cfg(test)]
 mod tests;

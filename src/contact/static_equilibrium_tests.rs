@@ -1,9 +1,10 @@
-//! Quasi-static tests against VALIDATION.md: the exact load-sharing law, ISO 6336-1 c_γα,
-//! the effective path of contact and the Harris minimum of long tip relief.
+//! Quasi-static tests against VALIDATION.md: the exact load-sharing law (drive and coast
+//! flanks), ISO 6336-1 c_γα, the effective path of contact and the Harris minimum of long tip
+//! relief; the coast side as the mirror image of the drive side.
 
-use super::*;
+use super::static_equilibrium::*;
 use crate::config::{Config, ReliefExtent, ReliefShape};
-use crate::contact::{HybridMesh, PairCompliance};
+use crate::contact::{HybridMesh, PairCompliance, Side};
 use crate::geometry::{GearDeviations, GearRole, PairGeometry};
 use std::path::Path;
 use std::sync::OnceLock;
@@ -42,17 +43,78 @@ fn exact_load_sharing_law_with_constant_pair_stiffness() {
     rolls.push(0.5 * (path.start + path.single_contact_start));
     let r_bp = pair.relations.base_radius[0];
     // W = 0 itself carries no torque; 1 N stands for it (TE_pp = |C_a − 1/k|/2, exact too).
-    for (load, expected_um) in
-        [(1.0, (10.0 - 1.0 / 80.0) / 2.0), (400.0, 2.5), (800.0, 0.0), (1200.0, 2.5), (1600.0, 5.0)]
-    {
-        let points = mesh_cycle(&mesh, load * r_bp, &rolls).unwrap();
-        let summary = summarise(&points);
-        let te_pp_um = summary.te_peak_to_peak * 1e6;
-        // Solver tolerance: gaps to 1e-12 m and torques to 1e-10 relative: 1e-5 µm is ample.
+    // The relief is on both flanks of every tooth, so the coast flanks (negative torque) obey
+    // the same law (the mirror image of the drive mesh).
+    for sign in [1.0, -1.0] {
+        // The coast mesh at θ is the drive mesh at θ* − θ mirrored (test below).
+        let pitch = mesh.pitch_point_roll_length();
+        let mirror = r_bp * mirror_angle(&mesh);
+        let side_rolls: Vec<f64> =
+            rolls.iter().map(|&r| if sign > 0.0 { r } else { 2.0 * pitch + mirror - r }).collect();
+        for (load, expected_um) in
+            [(1.0, (10.0 - 1.0 / 80.0) / 2.0), (400.0, 2.5), (800.0, 0.0), (1200.0, 2.5), (1600.0, 5.0)]
+        {
+            let points = mesh_cycle(&mesh, sign * load * r_bp, &side_rolls).unwrap();
+            let summary = summarise(&points);
+            let te_pp_um = summary.te_peak_to_peak * 1e6;
+            // Solver tolerance: gaps to 1e-12 m and torques to 1e-10 relative: 1e-5 µm is ample.
+            assert!(
+                (te_pp_um - expected_um).abs() < 1e-5,
+                "W = {} N: TE_pp {te_pp_um} µm, law {expected_um} µm",
+                sign * load
+            );
+        }
+    }
+}
+
+/// The pinion angle θ* such that the coast mesh at θ is the mirror image (about the centre line)
+/// of the drive mesh at θ* − θ: the mirror takes the tooth axis at π/2 + ρ₀ + θ (ρ₀ the tooth
+/// frame's rotation at θ = 0) to −(π/2 + ρ₀ + θ), which is a tooth axis at θ′ = −π − 2ρ₀ − θ;
+/// equivalently 2·(ψ_b − inv α′), the angular tooth thickness at the operating pitch circle.
+fn mirror_angle(mesh: &HybridMesh) -> f64 {
+    -std::f64::consts::PI - 2.0 * mesh.reference_rotations[0]
+}
+
+/// Perfect gears, constant pair stiffness: the coast mesh is the mirror image of the drive mesh
+/// about the centre line, so at pinion angle θ under torque −T the TE is −j − TE_drive(θ* − θ, T)
+/// (j the normal backlash of the rigid pair, VALIDATION.md's geometry), and the tangent
+/// stiffness is the same.
+#[test]
+fn coast_flanks_are_the_mirror_image_of_the_drive_flanks() {
+    let config = Config::default();
+    let pair = PairGeometry::from_config(&config).unwrap();
+    let k = 80e6;
+    let mesh =
+        HybridMesh::new(&config, &pair, deviations(&config, &pair), PairCompliance::ConstantPairStiffness(k))
+            .unwrap();
+    let backlash = pair.relations.normal_backlash;
+    let r_bp = pair.relations.base_radius[0];
+    let torque = 200.0;
+    let load = torque / r_bp;
+    let mut evaluation = crate::contact::MeshEvaluation::default();
+    for i in 0..40 {
+        let angle = -0.2 + 0.4 * i as f64 / 40.0 + 1e-3;
+        let drive = equilibrium(&mesh, mirror_angle(&mesh) - angle, torque, 1e-6, &mut evaluation).unwrap();
+        let coast = equilibrium(&mesh, angle, -torque, -backlash - 1e-6, &mut evaluation).unwrap();
+        // The equilibrium's torque tolerance 1e-7 relative: 1e-7·W/k ≈ 1e-12 m.
         assert!(
-            (te_pp_um - expected_um).abs() < 1e-5,
-            "W = {load} N: TE_pp {te_pp_um} µm, law {expected_um} µm"
+            (coast.transmission_error + backlash + drive.transmission_error).abs() < 1e-11,
+            "θ = {angle}: coast {} drive {} j {backlash}",
+            coast.transmission_error,
+            drive.transmission_error
         );
+        assert!((coast.mesh_stiffness / drive.mesh_stiffness - 1.0).abs() < 1e-9);
+        assert!((coast.secant_stiffness / drive.secant_stiffness - 1.0).abs() < 1e-6);
+        // With the tip rounding, single contact near the ends is corner contact off the line of
+        // action (lever < r_b): the involute single contact carries W/k exactly, corners more.
+        let compression = -backlash - coast.transmission_error;
+        if coast.evaluation.pairs_in_contact == 1 {
+            assert!(compression >= load / k - 1e-11, "θ = {angle}: {compression}");
+        }
+        // The coast flanks start carrying at −j.
+        let unloaded = unloaded_transmission_error(&mesh, angle, Side::Coast).unwrap();
+        assert!((unloaded + backlash).abs() < 1e-11, "{unloaded} vs −{backlash}");
+        assert!(unloaded_transmission_error(&mesh, angle, Side::Drive).unwrap().abs() < 1e-11);
     }
 }
 
