@@ -1,6 +1,8 @@
 //! One complete mesh-force evaluation of the default FZG C pair (all candidate pairs, the
 //! hybrid complementarity solve with FE compliance and Hertz, friction, squeeze film) at the
-//! 200 N·m equilibrium and 1500 rpm, warm-started as in a time integration.
+//! 200 N·m equilibrium and 1500 rpm, warm-started as in a time integration; and the same
+//! states through the `tabulated` rung (the lumped mesh with the table of that hybrid mesh),
+//! so that one run gives the ratio hybrid/tabulated per evaluation.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use geardyn::analysis::equilibrium;
@@ -24,6 +26,10 @@ fn mesh_force(c: &mut Criterion) {
         .map(|role| GearDeviations::from_config(&config, &pair, role, Path::new(".")).unwrap());
     let compliance = PairCompliance::Hybrid { tables: Box::new([pinion.table, wheel.table]), hertz };
     let mesh = HybridMesh::new(&config, &pair, deviations, compliance).unwrap();
+    let clock = std::time::Instant::now();
+    let table = geardyn::contact::tabulated::MeshTable::from_config(&config, &mesh).unwrap();
+    println!("tabulated mesh: table built in {:.3} s", clock.elapsed().as_secs_f64());
+    let tabulated = geardyn::contact::lumped::LumpedMesh::tabulated(&config, &pair, 0.2, table).unwrap();
     let mut evaluation = MeshEvaluation::default();
     // In double contact (pinion tooth 0 near the start of contact) at the design torque.
     let roll = pair.sharp_tip.start + 0.1 * pair.relations.base_pitch;
@@ -51,6 +57,18 @@ fn mesh_force(c: &mut Criterion) {
             moved.coordinates[5] += turn * ratio;
             mesh.evaluate(black_box(&moved), &mut evaluation).unwrap();
             black_box(evaluation.generalised_force)
+        })
+    });
+    let mut lumped_evaluation = MeshEvaluation::default();
+    c.bench_function("mesh_force_tabulated_double_contact", |b| {
+        b.iter(|| {
+            step = (step + 1) % 64;
+            let turn = 1e-4 * step as f64;
+            let mut moved = start;
+            moved.coordinates[2] += turn;
+            moved.coordinates[5] += turn * ratio;
+            tabulated.evaluate(black_box(&moved), &mut lumped_evaluation);
+            black_box(lumped_evaluation.generalised_force)
         })
     });
 }

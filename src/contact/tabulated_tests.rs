@@ -304,3 +304,75 @@ fn the_tabulated_lumped_mesh_carries_the_hybrid_torque() {
         }
     }
 }
+
+/// The force law is C¹: dW/dc is the derivative of W (central differences, whose error is
+/// O(ε²·W‴) ≪ 1e-6 relative at ε = 1e-10 m), across the torque levels and between phase
+/// nodes, and W is continuous in the angle across a node.
+#[test]
+fn the_force_law_is_continuously_differentiable() {
+    let table = default_table();
+    let step = table.period() / table.phase_nodes() as f64;
+    for i in 0..40 {
+        let angle = 0.0123 + 0.0191 * i as f64;
+        for side in [Side::Drive, Side::Coast] {
+            let unloaded = table.force(side, angle, f64::NEG_INFINITY).unloaded_compression;
+            for c in [0.3e-6, 2e-6, 9e-6, 25e-6, 60e-6, 120e-6] {
+                let c = unloaded + c;
+                let epsilon = 1e-10;
+                let (low, high) =
+                    (table.force(side, angle, c - epsilon), table.force(side, angle, c + epsilon));
+                let slope = (high.force - low.force) / (2.0 * epsilon);
+                let law = table.force(side, angle, c);
+                assert!(
+                    (slope - law.stiffness).abs() < 1e-5 * law.stiffness,
+                    "{side:?} θ {angle} c {c}: difference {slope:e}, law {:e}",
+                    law.stiffness
+                );
+            }
+        }
+        // Across the node next to `angle`: value and slope in the angle continuous.
+        let node = (angle / step).round() * step;
+        let at = |a: f64| table.force(Side::Drive, a, 40e-6).force;
+        let delta = 1e-9;
+        let left = (at(node) - at(node - delta)) / delta;
+        let right = (at(node + delta) - at(node)) / delta;
+        assert!((at(node + 1e-12) - at(node - 1e-12)).abs() < 1e-6 * at(node));
+        assert!((left - right).abs() < 1e-3 * left.abs().max(1e3), "θ {node}: {left} {right}");
+    }
+}
+
+/// With profile errors every tooth differs: the table covers the hunting period, lcm(16, 24)
+/// = 48 mesh cycles (three pinion revolutions), and there it is the hybrid equilibrium of
+/// those very teeth (not of the mean tooth); a resolution the period cannot afford is refused
+/// with a message naming `fidelity`.
+#[test]
+fn profile_errors_are_tabulated_over_the_hunting_period() {
+    let mut config = Config::default();
+    config.pinion.profile_error.iso_class = 6;
+    config.wheel.profile_error.iso_class = 6;
+    let pair = PairGeometry::from_config(&config).unwrap();
+    let k = 80e6;
+    let mesh =
+        HybridMesh::new(&config, &pair, deviations(&config, &pair), PairCompliance::ConstantPairStiffness(k))
+            .unwrap();
+    let r_bp = pair.relations.base_radius[0];
+    let torque = 200.0;
+    let table = MeshTable::build(&mesh, 8, &[torque], 0).unwrap();
+    assert_eq!(table.mesh_cycles(), 48);
+    assert!((table.period() - 3.0 * std::f64::consts::TAU).abs() < 1e-12);
+    let backlash = pair.relations.normal_backlash;
+    let mut spread = 0.0_f64;
+    for node in [3, 131, 260, 301] {
+        let angle = table.node_angle(node);
+        let (compression, _) = hybrid_point(&mesh, angle, torque, backlash);
+        let tabulated = table.static_compression(Side::Drive, angle, torque / r_bp);
+        assert!((tabulated - compression).abs() < 2e-7 * compression + 2e-11, "node {node}");
+        // One pinion revolution on, other wheel teeth: another TE.
+        let next = table.static_compression(Side::Drive, angle + std::f64::consts::TAU, torque / r_bp);
+        spread = spread.max((next - tabulated).abs());
+    }
+    // ISO 1328 class 6 errors are several µm: the revolutions differ by more than 0.1 µm.
+    assert!(spread > 1e-7, "spread {spread}");
+    let refused = MeshTable::build(&mesh, 500, &[torque], 0).unwrap_err();
+    assert!(refused.to_string().contains("fidelity"), "{refused}");
+}
