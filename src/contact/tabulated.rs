@@ -36,7 +36,7 @@ use crate::config::{Config, ConfigError};
 use crate::geometry::ToothDeviation;
 use std::f64::consts::TAU;
 
-/// Most torque levels (zero load included): the evaluation keeps them on the stack.
+/// Most torque levels (zero load included).
 pub const MAX_LEVELS: usize = 24;
 
 /// Most phase nodes of a table (the hunting period of gears with errors at 192 nodes a mesh
@@ -324,31 +324,45 @@ impl MeshTable {
             + h2 * ((a * a * a - a) * curvature[offset + i] + (b * b * b - b) * curvature[offset + j])
     }
 
-    /// Compressions of every level of `side` at a pinion angle, in increasing order.
+    /// Compression of level `level` of `side` at a pinion angle.
     #[inline]
-    fn compressions(&self, table: &SideTable, at: (usize, usize, f64), out: &mut [f64; MAX_LEVELS]) {
-        let levels = self.forces.len();
-        for (k, slot) in out.iter_mut().enumerate().take(levels) {
-            *slot = self.spline(&table.compression, &table.compression_curvature, k * self.nodes, at);
+    fn level_compression(&self, table: &SideTable, at: (usize, usize, f64), level: usize) -> f64 {
+        self.spline(&table.compression, &table.compression_curvature, level * self.nodes, at)
+    }
+
+    /// The compressions of levels k − 1 … k + 2 (NaN where a level does not exist), kept
+    /// increasing: the window the Hermite curve on [c_k, c_k+1] and its slope limiter read.
+    #[inline]
+    fn window(&self, table: &SideTable, at: (usize, usize, f64), k: usize) -> [f64; 4] {
+        let count = self.forces.len();
+        let mut window = [f64::NAN; 4];
+        for (j, slot) in window.iter_mut().enumerate() {
+            if let Some(level) = (k + j).checked_sub(1).filter(|&l| l < count) {
+                *slot = self.level_compression(table, at, level);
+            }
         }
-        for k in 1..levels {
-            out[k] = out[k].max(out[k - 1] + MINIMUM_SPACING);
+        for j in 1..4 {
+            if !window[j - 1].is_nan() {
+                window[j] = window[j].max(window[j - 1] + MINIMUM_SPACING);
+            }
         }
+        window
     }
 
     /// Interpolated stiffness of level `level`, limited (Fritsch–Carlson) to [0, 3·secant] of
-    /// both neighbouring intervals, so that the Hermite curve is monotone and stays C¹.
+    /// both neighbouring intervals, so that the Hermite curve is monotone and stays C¹;
+    /// `compression(l)` gives the compression of level l.
     #[inline]
     fn limited_slope(
         &self,
         table: &SideTable,
         at: (usize, usize, f64),
-        compression: &[f64; MAX_LEVELS],
         level: usize,
+        compression: impl Fn(usize) -> f64,
     ) -> f64 {
         let slope =
             self.spline(&table.stiffness, &table.stiffness_curvature, level * self.nodes, at).max(0.0);
-        let secant = |k: usize| (self.forces[k + 1] - self.forces[k]) / (compression[k + 1] - compression[k]);
+        let secant = |k: usize| (self.forces[k + 1] - self.forces[k]) / (compression(k + 1) - compression(k));
         let mut limit = f64::INFINITY;
         if level > 0 {
             limit = limit.min(3.0 * secant(level - 1));
@@ -360,35 +374,48 @@ impl MeshTable {
     }
 
     /// Force and stiffness of `side` at a pinion angle (rad) and a compression of that side's
-    /// flanks (m, the lumped convention). No allocation.
+    /// flanks (m, the lumped convention). No allocation; a binary search over the levels, so
+    /// that about log₂(levels) + 4 splines are evaluated.
     pub fn force(&self, side: Side, pinion_angle: f64, compression: f64) -> TableForce {
         let table = &self.sides[side_index(side)];
         let at = self.locate(pinion_angle);
-        let mut levels = [0.0; MAX_LEVELS];
-        self.compressions(table, at, &mut levels);
         let count = self.forces.len();
-        let unloaded = levels[0];
+        let unloaded = self.level_compression(table, at, 0);
         let in_contact = compression > unloaded;
         if !in_contact {
             return TableForce { force: 0.0, stiffness: 0.0, unloaded_compression: unloaded };
         }
+        // The last level k with c_k ≤ compression (c_0 < compression; `count` stands for +∞).
+        let (mut k, mut above) = (0, count);
+        while above - k > 1 {
+            let middle = (k + above) / 2;
+            if self.level_compression(table, at, middle) <= compression {
+                k = middle;
+            } else {
+                above = middle;
+            }
+        }
+        let window = self.window(table, at, k);
+        let compression_of = |level: usize| window[level + 1 - k];
         let last = count - 1;
-        if compression >= levels[last] {
-            let slope = self.limited_slope(table, at, &levels, last);
+        if k == last {
+            let slope = self.limited_slope(table, at, last, compression_of);
+            let top = window[1];
             return TableForce {
-                force: self.forces[last] + slope * (compression - levels[last]),
+                force: self.forces[last] + slope * (compression - top).max(0.0),
                 stiffness: slope,
                 unloaded_compression: unloaded,
             };
         }
-        let k = levels[1..count].partition_point(|&c| c <= compression);
-        let (low, high) = (levels[k], levels[k + 1]);
+        let (low, high) = (window[1], window[2]);
         let width = high - low;
-        let (d0, d1) =
-            (self.limited_slope(table, at, &levels, k), self.limited_slope(table, at, &levels, k + 1));
+        let (d0, d1) = (
+            self.limited_slope(table, at, k, compression_of),
+            self.limited_slope(table, at, k + 1, compression_of),
+        );
         let (w0, w1) = (self.forces[k], self.forces[k + 1]);
         // Cubic Hermite on [c_k, c_k+1].
-        let t = (compression - low) / width;
+        let t = ((compression - low) / width).clamp(0.0, 1.0);
         let (t2, t3) = (t * t, t * t * t);
         let force = (2.0 * t3 - 3.0 * t2 + 1.0) * w0
             + (t3 - 2.0 * t2 + t) * width * d0

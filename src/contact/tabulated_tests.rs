@@ -376,3 +376,15 @@ fn profile_errors_are_tabulated_over_the_hunting_period() {
     let refused = MeshTable::build(&mesh, 500, &[torque], 0).unwrap_err();
     assert!(refused.to_string().contains("fidelity"), "{refused}");
 }
+
+/// The FMU ships the FE tables: the mesh built from them is the mesh computed from the
+/// configuration, bit for bit.
+#[test]
+fn the_mesh_from_shipped_tables_is_the_computed_one() {
+    let (config, _, mesh) = default_mesh();
+    let tables = crate::fe::PairComplianceTables::compute(config).unwrap();
+    let shipped = crate::fe::PairComplianceTables::from_bytes(&tables.to_bytes().unwrap()).unwrap();
+    let compliance = PairCompliance::hybrid_from_tables(config, shipped);
+    let rebuilt = HybridMesh::from_config_with_compliance(config, Path::new("."), compliance).unwrap();
+    assert!(rebuilt == *mesh);
+}
