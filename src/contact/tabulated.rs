@@ -39,9 +39,9 @@ use std::f64::consts::TAU;
 /// Most torque levels (zero load included).
 pub const MAX_LEVELS: usize = 24;
 
-/// Most phase nodes of a table (the hunting period of gears with errors at 192 nodes a mesh
-/// cycle: 104 mesh cycles, e.g. 16 × 24 teeth's 48), about 11 MB of table.
-pub const MAX_PHASE_NODES: usize = 20_000;
+/// Most phase nodes of a table: the hunting period of gears with errors at 192 nodes a mesh
+/// cycle up to 52 mesh cycles (16 × 24 teeth: 48), about 11 MB of table with 17 levels.
+pub const MAX_PHASE_NODES: usize = 10_000;
 
 /// Phase nodes a mesh cycle of [`MeshTable::from_config`] (choice): the spline's error is
 /// O(h⁴) where TE is smooth (at 48 nodes already below 1e-9 m), but where a pair enters or
@@ -191,8 +191,22 @@ impl MeshTable {
                 compression[node] = compression_of(unloaded);
                 let mut guess = unloaded + sign * 1e-7;
                 for (k, &torque) in torques.iter().enumerate() {
-                    let point =
-                        equilibrium(mesh, angle, sign * torque, guess, &mut evaluation).map_err(failed)?;
+                    // A solve that fails from the warm start (the previous active set) is
+                    // retried cold; a second failure is reported with the angle and torque.
+                    let point = match equilibrium(mesh, angle, sign * torque, guess, &mut evaluation) {
+                        Ok(point) => point,
+                        Err(_) => {
+                            evaluation = MeshEvaluation::default();
+                            equilibrium(mesh, angle, sign * torque, unloaded + sign * 2e-6, &mut evaluation)
+                                .map_err(|e| {
+                                refuse(format!(
+                                    "the quasi-static table of the tabulated mesh cannot be built at \
+                                         pinion angle {angle} rad, torque {} N·m: {e}",
+                                    sign * torque
+                                ))
+                            })?
+                        }
+                    };
                     guess = point.transmission_error;
                     let at = (k + 1) * nodes + node;
                     compression[at] = compression_of(point.transmission_error);
