@@ -1,7 +1,9 @@
 //! Meshing forces: the mesh as a whole, states in, forces out (MODEL.md §4–5).
 //!
-//! Two rungs of the fidelity ladder:
-//! - `lumped`: ISO 6336-1 stiffness over the mesh cycle (`iso6336`);
+//! The rungs of the fidelity ladder:
+//! - `lumped`: ISO 6336-1 stiffness over the mesh cycle (`iso6336`), or the `tabulated` force
+//!   law ([`tabulated::MeshTable`]: the hybrid mesh's quasi-static equilibria over pinion angle ×
+//!   torque from `static_equilibrium`), with the same friction, damping and centre terms;
 //! - the hybrid mesh ([`HybridMesh`]): every candidate tooth pair on both sides
 //!   (`candidates`, `separation`: involute and corner contact from the deflected centres),
 //!   the complementarity solve with the FE compliance and the local Hertz term

@@ -388,3 +388,38 @@ fn the_mesh_from_shipped_tables_is_the_computed_one() {
     let rebuilt = HybridMesh::from_config_with_compliance(config, Path::new("."), compliance).unwrap();
     assert!(rebuilt == *mesh);
 }
+
+/// Friction and damping are the lumped mesh's, shared by both laws: the mesh torques do the
+/// work −F·ḋ − P_friction on the gears (F the normal force with its damping part), on the drive
+/// and the coast side, and friction only dissipates.
+#[test]
+fn the_tabulated_mesh_balances_power_on_both_sides() {
+    let (config, pair, _) = default_mesh();
+    let table = default_table().clone();
+    let lumped = LumpedMesh::tabulated(config, pair, 0.2, table).unwrap();
+    assert!(lumped.damping() > 0.0);
+    let r = pair.relations.base_radius;
+    let backlash = pair.relations.normal_backlash;
+    for k in 0..60 {
+        let angle = 0.013 * k as f64;
+        let te = if k % 2 == 0 { 30e-6 } else { -backlash - 30e-6 };
+        let state = GearPairState {
+            pinion_angle: angle,
+            pinion_speed: 157.0,
+            wheel_angle: (r[0] * angle - te) / r[1],
+            wheel_speed: 157.0 * r[0] / r[1] * 0.999,
+            ..GearPairState::default()
+        };
+        let f = lumped.forces(&state);
+        assert!(f.normal_force > 0.0 && f.friction_power >= 0.0);
+        let rate = r[0] * state.pinion_speed - r[1] * state.wheel_speed;
+        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+        let work = f.pinion_torque * state.pinion_speed + f.wheel_torque * state.wheel_speed;
+        assert!(
+            (work + side * f.normal_force * rate + f.friction_power).abs() < 1e-9 * f.normal_force * 157.0,
+            "k {k}: {work} {} {}",
+            f.normal_force * rate,
+            f.friction_power
+        );
+    }
+}
