@@ -10,7 +10,7 @@ use geardyn::geometry::PairRelations;
 use geardyn::transmission::model::{DOF, MOTOR_ANGLE, coordinate::*, split};
 use geardyn::transmission::{Inputs, Outputs, Simulation, Transmission};
 
-const RUNGS: [Fidelity; 2] = [Fidelity::Iso, Fidelity::Hybrid];
+const RUNGS: [Fidelity; 3] = [Fidelity::Iso, Fidelity::Tabulated, Fidelity::Hybrid];
 
 /// No friction and no squeeze film: nothing dissipates at the contacts.
 fn frictionless(fidelity: Fidelity) -> Config {

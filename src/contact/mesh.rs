@@ -27,20 +27,20 @@ impl PairCompliance {
     /// The hybrid compliance of the configured gears: their FE tables (computed here) and the
     /// local Hertz term of the same material and face width (MODEL.md §4).
     pub fn hybrid_from_config(config: &Config) -> Result<Self, String> {
-        let [pinion, wheel] = crate::fe::pair_compliance(config).map_err(|e| e.to_string())?;
-        Ok(Self::hybrid_from_tables(config, [pinion.table, wheel.table]))
+        let tables = crate::fe::PairComplianceTables::compute(config).map_err(|e| e.to_string())?;
+        Ok(Self::hybrid_from_tables(config, tables))
     }
 
-    /// The hybrid compliance from FE tables computed before (e.g. shipped in the FMU's
-    /// resources) for the configured gears.
-    pub fn hybrid_from_tables(config: &Config, tables: [ComplianceTable; 2]) -> Self {
+    /// The hybrid compliance from FE tables computed before (the FMU's resources), with the
+    /// local Hertz term of the configured material and face width; nothing is recomputed.
+    pub fn hybrid_from_tables(config: &Config, tables: crate::fe::PairComplianceTables) -> Self {
         let hertz = HertzParameters {
             face_width: config.face_width,
             youngs_modulus: [config.material.youngs_modulus; 2],
             poisson_ratio: [config.material.poisson_ratio; 2],
-            reference_depth: [tables[0].reference_depth, tables[1].reference_depth],
+            reference_depth: [tables.pinion.reference_depth, tables.wheel.reference_depth],
         };
-        PairCompliance::Hybrid { tables: Box::new(tables), hertz }
+        PairCompliance::Hybrid { tables: Box::new([tables.pinion, tables.wheel]), hertz }
     }
 }
 
@@ -180,7 +180,7 @@ impl HybridMesh {
         Self::with_compliance(config, base_folder, compliance)
     }
 
-    /// The mesh of a configuration with a given compliance (FE tables computed before).
+    /// As [`Self::from_config`] with a given compliance (e.g. [`PairCompliance::hybrid_from_tables`]).
     pub fn with_compliance(
         config: &Config,
         base_folder: &std::path::Path,

@@ -12,6 +12,7 @@ use super::bodies::GearBody;
 use crate::bearing::BallBearing;
 use crate::config::{Config, ConfigError, Fidelity};
 use crate::contact::lumped::LumpedMesh;
+use crate::contact::tabulated::MeshTable;
 use crate::contact::{HybridMesh, MeshEvaluation, MeshState, PairCompliance, SolveError};
 use crate::fe::PairComplianceTables;
 use crate::geometry::PairGeometry;
@@ -174,32 +175,28 @@ impl Transmission {
         };
         let bearings = [bearing(1)?, bearing(2)?, bearing(3)?, bearing(4)?];
         let node_mass = [1, 2, 3, 4].map(|k| config.bearing(k).node_mass);
+        // Equivalent mass of the gear pair along the line of action, for the lumped damping.
+        let equivalent_mass = pinion.polar_inertia * wheel.polar_inertia
+            / (pinion.polar_inertia * base_wheel * base_wheel
+                + wheel.polar_inertia * base_pinion * base_pinion);
         let mesh = match config.fidelity {
-            Fidelity::Iso => {
-                // Equivalent mass of the gear pair along the line of action, for the damping.
-                let equivalent_mass = pinion.polar_inertia * wheel.polar_inertia
-                    / (pinion.polar_inertia * base_wheel * base_wheel
-                        + wheel.polar_inertia * base_pinion * base_pinion);
-                MeshModel::Lumped(LumpedMesh::new(config, &geometry, equivalent_mass)?)
-            }
-            Fidelity::Hybrid => {
+            Fidelity::Iso => MeshModel::Lumped(LumpedMesh::new(config, &geometry, equivalent_mass)?),
+            Fidelity::Hybrid | Fidelity::Tabulated => {
                 let compliance = match compliance {
                     Some(tables) if tables.matches(config) => {
-                        PairCompliance::hybrid_from_tables(config, [tables.pinion, tables.wheel])
+                        PairCompliance::hybrid_from_tables(config, tables)
                     }
                     _ => PairCompliance::hybrid_from_config(config).map_err(ModelError::Mesh)?,
                 };
-                let mesh =
+                let hybrid =
                     HybridMesh::with_compliance(config, base_folder, compliance).map_err(ModelError::Mesh)?;
-                MeshModel::Hybrid(Box::new(mesh))
-            }
-            Fidelity::Tabulated => {
-                return Err(ConfigError::Invalid {
-                    key: "fidelity".into(),
-                    message: "\"tabulated\" is not available in this version yet; use \"hybrid\" or \"iso\""
-                        .into(),
+                if config.fidelity == Fidelity::Hybrid {
+                    MeshModel::Hybrid(Box::new(hybrid))
+                } else {
+                    // The hybrid mesh's quasi-static response over angle × torque, tabulated.
+                    let table = MeshTable::from_config(config, &hybrid)?;
+                    MeshModel::Lumped(LumpedMesh::tabulated(config, &geometry, equivalent_mass, table)?)
                 }
-                .into());
             }
         };
         Ok(Transmission {
