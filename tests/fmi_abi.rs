@@ -217,15 +217,17 @@ fn fmu_state_round_trips_bit_identically() {
     assert_eq!(fmi2FreeFMUstate(other.component, &mut restored), FMI2_OK);
 }
 
-/// A model that cannot run is refused at initialisation with a message naming the cause.
+/// A model that cannot be built is refused at initialisation with a message naming the cause:
+/// each parameter is in its range, but together they make a pointed pinion tooth.
 #[test]
-fn unavailable_fidelity_is_refused_at_initialisation() {
+fn impossible_gear_is_refused_at_initialisation() {
     let fmu = Fmu::new(GUID).unwrap();
     let vr = by_name("fidelity").unwrap().value_reference;
-    assert_eq!(fmi2SetInteger(fmu.component, &vr, 1, &2), FMI2_OK);
     assert_eq!(fmi2SetInteger(fmu.component, &vr, 1, &7), FMI2_ERROR);
     assert!(fmu.last_message().contains("allowed are 1 (iso)"), "{}", fmu.last_message());
+    let tip = by_name("pinion.tip_radius").unwrap().value_reference;
+    assert_eq!(fmi2SetReal(fmu.component, &tip, 1, &44e-3), FMI2_OK);
     assert_eq!(fmi2EnterInitializationMode(fmu.component), FMI2_OK);
     assert_eq!(fmi2ExitInitializationMode(fmu.component), FMI2_ERROR);
-    assert!(fmu.last_message().contains("fidelity"), "{}", fmu.last_message());
+    assert!(fmu.last_message().contains("pointed"), "{}", fmu.last_message());
 }
