@@ -7,9 +7,9 @@ use super::*;
 impl Default for Config {
     fn default() -> Self {
         Config {
-            // `iso` until the hybrid contact solve drives the transmission (FMU.md names
-            // `hybrid` as the default once it does).
-            fidelity: Fidelity::Iso,
+            // The full contact solve at every evaluation (FMU.md): the reference; `tabulated`
+            // and `iso` are the fast rungs.
+            fidelity: Fidelity::Hybrid,
             module: 4.5e-3,
             pressure_angle: 20f64.to_radians(),
             face_width: 14.0e-3,

@@ -32,7 +32,7 @@ fn dotted_paths_get_and_set() {
     let mut config = Config::default();
     assert_eq!(config.get_path("pinion.teeth"), Some(ConfigValue::Integer(16)));
     assert_eq!(config.get_path("bearing[2].balls"), Some(ConfigValue::Integer(8)));
-    assert_eq!(config.get_path("fidelity"), Some(ConfigValue::Text("iso".into())));
+    assert_eq!(config.get_path("fidelity"), Some(ConfigValue::Text("hybrid".into())));
     config.set_path("pinion.tip_relief.amount", ConfigValue::Real(12e-6)).unwrap();
     assert_eq!(config.pinion.tip_relief.amount, 12e-6);
     config.set_path("bearing[3].clearance", ConfigValue::Real(2e-6)).unwrap();

@@ -101,6 +101,53 @@ pub struct MeshEvaluation {
     pub pairs_in_contact: usize,
 }
 
+/// What an evaluation takes from the previous one: the pairs' identities and the active set
+/// with its forces (the warm start of the contact solve). Saved with the FMU state so that a
+/// restored run continues bit-identically.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct WarmStart {
+    pub count: usize,
+    /// (drive side, pinion tooth, wheel tooth) of each candidate pair.
+    pub pairs: [(bool, i64, i64); MAX_CANDIDATES],
+    pub solution_count: usize,
+    pub force: [f64; MAX_CANDIDATES],
+    pub active: [bool; MAX_CANDIDATES],
+}
+
+impl MeshEvaluation {
+    /// The warm start this evaluation gives the next one.
+    pub fn warm_start(&self) -> WarmStart {
+        let mut warm = WarmStart {
+            count: self.candidates.count,
+            solution_count: self.solution.count,
+            force: self.solution.force,
+            active: self.solution.active,
+            ..WarmStart::default()
+        };
+        for (slot, c) in warm.pairs.iter_mut().zip(&self.candidates.pairs[..self.candidates.count]) {
+            *slot = (c.side == Side::Drive, c.pinion_tooth, c.wheel_tooth);
+        }
+        warm
+    }
+
+    /// An evaluation holding only a warm start (what `evaluate` reads of the previous one).
+    pub fn from_warm_start(warm: &WarmStart) -> Self {
+        let mut evaluation = MeshEvaluation::default();
+        evaluation.candidates.count = warm.count.min(MAX_CANDIDATES);
+        for (c, &(drive, pinion_tooth, wheel_tooth)) in
+            evaluation.candidates.pairs.iter_mut().zip(&warm.pairs[..evaluation.candidates.count])
+        {
+            c.side = if drive { Side::Drive } else { Side::Coast };
+            c.pinion_tooth = pinion_tooth;
+            c.wheel_tooth = wheel_tooth;
+        }
+        evaluation.solution.count = warm.solution_count.min(MAX_CANDIDATES);
+        evaluation.solution.force = warm.force;
+        evaluation.solution.active = warm.active;
+        evaluation
+    }
+}
+
 /// The mesh model of one pair.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HybridMesh {

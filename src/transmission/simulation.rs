@@ -7,7 +7,7 @@ use super::model::{
     DOF, Drive, Forces, MOTOR_ANGLE, ModelError, STATES, State, StaticError, Transmission, coordinate, split,
 };
 use crate::config::{Config, ConfigError};
-use crate::contact::{MeshEvaluation, SolveError};
+use crate::contact::{MeshEvaluation, SolveError, WarmStart};
 use crate::fe::PairComplianceTables;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -98,6 +98,9 @@ pub enum SimulationError {
 pub struct SimulationState {
     pub integrator: Dopri5State<STATES>,
     pub inputs: Inputs,
+    /// The contact solve's warm start at the end of the last advance (the result depends on
+    /// it at round-off level).
+    pub warm_start: WarmStart,
 }
 
 /// The model with its inputs: the ODE system the integrator sees. The mesh evaluation carries
@@ -166,7 +169,11 @@ impl Simulation {
         Self::from_parts(
             model,
             config,
-            SimulationState { integrator: Dopri5State::new(start_time, solution, first_step), inputs },
+            SimulationState {
+                integrator: Dopri5State::new(start_time, solution, first_step),
+                inputs,
+                warm_start: WarmStart::default(),
+            },
         )
     }
 
@@ -184,8 +191,8 @@ impl Simulation {
             tolerances,
             max_step_mesh_fraction: config.solver.max_step_mesh_fraction,
             deflection_limit: config.module,
+            mesh: MeshEvaluation::from_warm_start(&state.warm_start),
             state,
-            mesh: MeshEvaluation::default(),
             outputs: Outputs::default(),
         };
         simulation.update_outputs()?;
@@ -211,6 +218,7 @@ impl Simulation {
 
     /// Restores a saved state into a simulation built from the same configuration.
     pub fn restore(&mut self, state: SimulationState) -> Result<(), SimulationError> {
+        self.mesh = MeshEvaluation::from_warm_start(&state.warm_start);
         self.state = state;
         self.update_outputs()
     }
@@ -266,6 +274,7 @@ impl Simulation {
             return Err(SimulationError::Contact { error, time });
         }
         result?;
+        self.state.warm_start = self.mesh.warm_start();
         self.update_outputs()?;
         self.check_outputs()
     }
