@@ -49,8 +49,15 @@ impl BallBearing {
             let step = hessian.lu().solve(&-residual).unwrap_or(-residual / regularisation);
             let start = objective(x);
             let slope = residual.dot(&step);
+            // Near the solution the decrease of the potential falls below its round-off: a
+            // step that reduces the force residual is then taken as well.
+            let residual_after =
+                |x: Vector2<f64>| (-self.response(x, Vector2::zeros(), cage_angle).force - load).norm();
             let mut fraction = 1.0;
-            while fraction > 1e-12 && objective(x + step * fraction) > start + 1e-4 * fraction * slope {
+            while fraction > 1e-12
+                && objective(x + step * fraction) > start + 1e-4 * fraction * slope
+                && residual_after(x + step * fraction) >= residual.norm()
+            {
                 fraction *= 0.5;
             }
             x += step * fraction;

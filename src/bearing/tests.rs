@@ -380,3 +380,22 @@ fn force_fluctuates_at_the_ball_passage_frequency() {
         );
     }
 }
+
+/// A light load (a tenth of the default case's) with the default clearance: the static
+/// displacement balances it to round-off. Near the solution the potential's decrease is
+/// below its own round-off; the Newton step must still be taken (it failed before).
+#[test]
+fn static_displacement_under_a_light_load() {
+    let bearing = default_bearing();
+    for (load, cage_angle) in [
+        (Vector2::new(112.83129262496482, 273.2240437158484), 0.0),
+        (Vector2::new(-20.0, 5.0), 0.3),
+        (Vector2::new(0.0, -1.0), 1.1),
+    ] {
+        let x = bearing.static_displacement(load, cage_angle).unwrap();
+        let force = bearing.force(x, Vector2::zeros(), cage_angle);
+        assert!((force + load).norm() < 1e-9 * load.norm(), "{load:?}: {force:?}");
+        // Beyond the clearance along the load.
+        assert!(x.dot(&load) / load.norm() > bearing.radial_clearance());
+    }
+}
