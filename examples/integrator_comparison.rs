@@ -1,66 +1,121 @@
-//! The integrator comparison of issue 6 on the real transmission: for each integrator and
-//! tolerance, right-hand-side evaluations, accepted/rejected steps, wall time and the errors of
-//! the final state and of the transmission error (TE) at the output times against a tight
-//! reference; then the stiffness estimate (MODEL.md §6–7). Timings with less noise:
+//! The integrator comparison of issue 6 on the 15-DOF transmission (31 states): for each
+//! rung, integrator and tolerance, right-hand-side evaluations, accepted/rejected steps, wall
+//! time and the errors of the final state and of the transmission error (TE) at the output
+//! times against a tight reference; then the stiffness of the model (its natural frequencies
+//! at the equilibrium and the Jacobian's eigenvalues, MODEL.md §6–7). Timings with less noise:
 //! `cargo bench --bench integrators`. The conclusion is in docs/integrators.md.
 //!
-//! `cargo run --release --example integrator_comparison`
+//! `cargo run --release --example integrator_comparison [-- [iso] [tabulated] [hybrid] [--default-only]]`
+//! (all three rungs and three tolerance pairs without arguments).
 
 #[path = "../benches/integrator_harness/mod.rs"]
 mod harness;
 
-use geardyn::bearing::BallBearing;
-use geardyn::config::Config;
+use geardyn::config::{Config, Fidelity};
 use geardyn::transmission::integrator::OdeSystem;
-use harness::{Case, Method, Run};
-use nalgebra::{DMatrix, Vector2};
+use geardyn::transmission::model::{DOF, Matrix, STATES, split};
+use harness::{Case, DrivenTransmission, Method, Run};
+use nalgebra::DMatrix;
 use std::time::Duration;
 
 const MESH_PERIODS: usize = 20;
-/// 25 a mesh period: a communication step of 1e-4 s at 1500 rpm (16 teeth).
+/// 25 a mesh period: a communication step of 1e-4 s at 1500 rpm (16 pinion teeth).
 const OUTPUTS_PER_PERIOD: usize = 25;
-const REPETITIONS: usize = 5;
 
 fn main() {
+    let arguments: Vec<String> = std::env::args().skip(1).collect();
+    let default_only = arguments.iter().any(|a| a == "--default-only");
+    let mut fidelities: Vec<Fidelity> = arguments
+        .iter()
+        .filter_map(|a| match a.as_str() {
+            "iso" => Some(Fidelity::Iso),
+            "tabulated" => Some(Fidelity::Tabulated),
+            "hybrid" => Some(Fidelity::Hybrid),
+            _ => None,
+        })
+        .collect();
+    if fidelities.is_empty() {
+        fidelities = vec![Fidelity::Iso, Fidelity::Tabulated, Fidelity::Hybrid];
+    }
     let config = Config::default();
-    let case = harness::torsional_case(&config, MESH_PERIODS, OUTPUTS_PER_PERIOD);
-    describe(&case);
-    compare(&case);
-    // The 15-DOF case goes here: `compare(&its_case)` (see the end of the harness).
-    stiffness(&config, &case);
+    let tables = if fidelities.iter().any(|&f| f != Fidelity::Iso) {
+        Some(harness::compliance(&config))
+    } else {
+        None
+    };
+    println!(
+        "DOPRI5 stability limit of h·|λ|: {:.3} on the negative real axis, {:.3} on the imaginary axis\n",
+        stability_limit(-1.0, 0.0),
+        stability_limit(0.0, 1.0)
+    );
+    for fidelity in fidelities {
+        // The contact solve converges to a tolerance (config.solver.contact_tolerance): the
+        // hybrid rung's reference cannot be as tight as the lumped ones'.
+        let (reference_relative, repetitions) = match fidelity {
+            Fidelity::Hybrid => (1e-10, 3),
+            _ => (1e-12, 5),
+        };
+        let begin = std::time::Instant::now();
+        let case = harness::transmission_case(
+            &config,
+            fidelity,
+            tables.clone(),
+            MESH_PERIODS,
+            OUTPUTS_PER_PERIOD,
+            reference_relative,
+        );
+        describe(&case);
+        println!("model built and equilibrium solved in {:.2} s\n", begin.elapsed().as_secs_f64());
+        let tolerance_pairs: &[(f64, f64)] =
+            if default_only { &[(1e-6, 1e-9)] } else { &[(1e-6, 1e-9), (1e-4, 1e-7), (1e-8, 1e-11)] };
+        let mean_step = compare(&case, tolerance_pairs, repetitions);
+        stiffness(&case, mean_step);
+    }
 }
 
 fn describe<S, const N: usize>(case: &Case<S, N>) {
     println!("# {}", case.name);
     println!(
-        "{N} states, {:.3} ms simulated, max step {:.2} µs, {} output times every {:.1} µs\n",
+        "{N} states, {:.3} ms simulated, max step {:.2} µs, {} output times every {:.1} µs, {} stiffness \
+         switch times",
         case.end_time * 1e3,
         case.max_step * 1e6,
         case.output_times.len(),
-        case.output_times[0] * 1e6
+        case.output_times[0] * 1e6,
+        case.switch_times.len()
     );
 }
 
-/// The table, for three tolerance pairs (the default 1e-6/1e-9 in the middle).
-fn compare<S: OdeSystem<N> + Clone, const N: usize>(case: &Case<S, N>) {
+/// The tables for the tolerance pairs; returns the mean accepted step of ours at the first
+/// pair (the default 1e-6/1e-9).
+fn compare<S: OdeSystem<N> + Clone, const N: usize>(
+    case: &Case<S, N>,
+    tolerance_pairs: &[(f64, f64)],
+    repetitions: usize,
+) -> f64 {
+    let (tight, tight_absolute) = (case.reference_relative, 1e-3 * case.reference_relative);
     let reference = harness::reference(case);
     assert!(reference.failure.is_none(), "reference: {:?}", reference.failure);
-    // An independent check of the reference: DOP853 at a tighter tolerance.
-    let check = harness::run(case, Method::DifferentialEquationsDop853, 1e-13, 1e-16);
-    let check_errors = harness::errors(case, &check, &reference, 1e-12, 1e-15);
+    // An independent check of the reference: DOP853 at a tenth of its tolerance.
+    let check = harness::run(case, Method::DifferentialEquationsDop853, 0.1 * tight, 0.1 * tight_absolute);
+    let check_errors = harness::errors(case, &check, &reference, tight, tight_absolute);
     println!(
-        "reference: geardyn Dopri5 rtol 1e-12, atol 1e-15, max step/10: {} evaluations; against DOP853 \
-         at rtol 1e-13: TE differs by at most {:.2e} nm ({})",
+        "reference: geardyn Dopri5 rtol {tight:e}, atol {tight_absolute:e}, max step/10: {} evaluations, \
+         {:.2} s; against DOP853 at a tenth of that tolerance ({} evaluations): TE differs by at most \
+         {:.2e} nm ({})",
         reference.evaluations,
+        reference.wall.as_secs_f64(),
+        check.evaluations,
         check_errors.max_output * 1e9,
         check.failure.as_deref().unwrap_or("ok"),
     );
+    let mut mean_step = f64::NAN;
     let te_range = reference
         .outputs
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| (lo.min(x), hi.max(x)));
     println!("TE of the reference over the run: {:.3} … {:.3} µm\n", te_range.0 * 1e6, te_range.1 * 1e6);
-    for (relative, absolute) in [(1e-4, 1e-7), (1e-6, 1e-9), (1e-8, 1e-11)] {
+    for &(relative, absolute) in tolerance_pairs {
         println!("## rtol {relative:e}, atol {absolute:e}\n");
         println!(
             "| method | wall ms | ns / eval | RHS evals | of which Jacobian | accepted | rejected | final state \
@@ -68,8 +123,11 @@ fn compare<S: OdeSystem<N> + Clone, const N: usize>(case: &Case<S, N>) {
         );
         println!("|---|---|---|---|---|---|---|---|---|---|");
         for method in Method::ALL {
+            if method == Method::OursRestart && case.switch_times.is_empty() {
+                continue;
+            }
             let runs: Vec<Run<N>> =
-                (0..REPETITIONS).map(|_| harness::run(case, method, relative, absolute)).collect();
+                (0..repetitions).map(|_| harness::run(case, method, relative, absolute)).collect();
             let wall = runs.iter().map(|r| r.wall).min().unwrap_or(Duration::ZERO);
             let run = &runs[0];
             let label = if method.per_component_relative() {
@@ -84,6 +142,9 @@ fn compare<S: OdeSystem<N> + Clone, const N: usize>(case: &Case<S, N>) {
                     run.evaluations
                 );
                 continue;
+            }
+            if method == Method::Ours && mean_step.is_nan() {
+                mean_step = case.end_time / run.accepted as f64;
             }
             let e = harness::errors(case, run, &reference, relative, absolute);
             println!(
@@ -105,6 +166,7 @@ fn compare<S: OdeSystem<N> + Clone, const N: usize>(case: &Case<S, N>) {
         "¹ scalar relative tolerance only: it applies to the absolute angles too (ours and \
          differential-equations leave it off them).\n"
     );
+    mean_step
 }
 
 /// A length in nm with three decimals, "—" where not measured.
@@ -142,218 +204,176 @@ fn eigenvalues(matrix: Vec<f64>, n: usize) -> Vec<(f64, f64)> {
     m.complex_eigenvalues().iter().map(|z| (z.re, z.im)).collect()
 }
 
-fn stiffness<S: OdeSystem<N> + Clone, const N: usize>(config: &Config, case: &Case<S, N>) {
-    println!("# Stiffness\n");
+/// Names of the 15 coordinates (src/transmission/model.rs `coordinate`).
+fn coordinate_name(i: usize) -> String {
+    match i {
+        0 => "pinion x".into(),
+        1 => "pinion y".into(),
+        2 => "pinion θ".into(),
+        3 => "wheel x".into(),
+        4 => "wheel y".into(),
+        5 => "wheel θ".into(),
+        6 => "hub θ".into(),
+        _ => format!("node {} {}", (i - 7) / 2 + 1, if (i - 7) % 2 == 0 { "x" } else { "y" }),
+    }
+}
+
+/// The stiffness of the model: (1) undamped natural frequencies at the start equilibrium from
+/// K = `tangent_stiffness` (motor end held by the imposed speed) and M = `masses()`, the
+/// eigenvalues of M^-1/2·K·M^-1/2; (2) the eigenvalues of the full Jacobian (damping and
+/// friction included) along the first mesh period, and the step DOPRI5's stability allows.
+fn stiffness(case: &Case<DrivenTransmission, STATES>, mean_step: f64) {
+    let tau = std::f64::consts::TAU;
+    println!("## Stiffness ({})\n", case.name);
+    let model = &case.system.model;
+    let (q, _) = split(&case.start);
+    let k: Matrix = model.tangent_stiffness(q, &case.system.mesh);
+    let asymmetry = (k - k.transpose()).norm() / k.norm();
+    let symmetric = (k + k.transpose()) * 0.5;
+    let masses = model.masses();
+    let scaled = Matrix::from_fn(|i, j| symmetric[(i, j)] / (masses[i] * masses[j]).sqrt());
+    let eigen = scaled.symmetric_eigen();
+    let mut modes: Vec<(f64, usize, f64)> = (0..DOF)
+        .map(|m| {
+            let omega = eigen.eigenvalues[m].max(0.0).sqrt();
+            // Dominant coordinate of the mass-normalised mode shape, and its share of the energy.
+            let v = eigen.eigenvectors.column(m);
+            let (dominant, share) = (0..DOF)
+                .map(|i| (i, v[i] * v[i]))
+                .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+            (omega, dominant, share)
+        })
+        .collect();
+    modes.sort_by(|a, b| a.0.total_cmp(&b.0));
     println!(
-        "DOPRI5 stability limit of h·|λ|: {:.3} on the negative real axis, {:.3} on the imaginary axis",
-        stability_limit(-1.0, 0.0),
-        stability_limit(0.0, 1.0)
+        "mesh stiffness at the equilibrium {:.4e} N/m, {} pairs in contact; ‖K − Kᵀ‖/‖K‖ = {asymmetry:.1e} \
+         (the symmetric part is used)",
+        case.system.mesh.mesh_stiffness, case.system.mesh.pairs_in_contact
     );
-    // Jacobian eigenvalues along the first mesh period (single and double contact).
-    let run = harness::run(case, Method::Ours, 1e-6, 1e-9);
-    let mean_step = case.end_time / run.accepted as f64;
+    println!("natural frequencies at the equilibrium (motor end held), with the dominant coordinate:");
+    for (omega, dominant, share) in &modes {
+        println!(
+            "  {:8.1} Hz  {} ({:.0} % of the mode's kinetic energy)",
+            omega / tau,
+            coordinate_name(*dominant),
+            share * 100.0
+        );
+    }
+    let highest = modes.last().unwrap().0;
+    println!(
+        "highest {:.0} Hz: h·ω = {:.3} at the max step {:.2} µs, {:.3} at the mean accepted step {:.2} µs of \
+         rtol 1e-6 (ours); DOPRI5 limit on the imaginary axis 0.997",
+        highest / tau,
+        highest * case.max_step,
+        case.max_step * 1e6,
+        highest * mean_step,
+        mean_step * 1e6
+    );
+    // The mesh's viscous damping along the line of action at the equilibrium: −∂Q_θp/∂ω_p / r_bp²
+    // by a central difference of the pinion rate (friction, squeeze film or the lumped damper).
+    let (q, v) = split(&case.start);
+    let r_bp = model.base_radius[0];
+    let mut evaluation = case.system.mesh;
+    let mut torque = |change: f64| {
+        let mut rates = *v;
+        rates[2] += change;
+        model
+            .mesh
+            .evaluate(&geardyn::transmission::Transmission::mesh_state(q, &rates), &mut evaluation)
+            .unwrap();
+        evaluation.generalised_force[2]
+    };
+    let speed_step = 1e-4 / r_bp;
+    let damping = -(torque(speed_step) - torque(-speed_step)) / (2.0 * speed_step) / (r_bp * r_bp);
+    let [j_p, j_w] = [model.pinion.polar_inertia, model.wheel.polar_inertia];
+    let r_bw = model.base_radius[1];
+    let equivalent_mass = j_p * j_w / (j_p * r_bw * r_bw + j_w * r_bp * r_bp);
+    println!(
+        "mesh damping along the line of action at the equilibrium {damping:.4e} N·s/m; over the gears' \
+         equivalent mass {equivalent_mass:.4} kg: c/m = {:.3e} 1/s",
+        damping / equivalent_mass
+    );
+    // The full Jacobian along the first mesh period (single and double contact).
     let mut system = case.system.clone();
     let mut state = geardyn::transmission::integrator::Dopri5State::new(0.0, case.start, 1e-6);
     let tolerances = case.tolerances(1e-8, 1e-11);
     let samples = 20;
     let mut worst = (0.0, 0.0, 0.0);
-    for k in 0..samples {
-        let t = case.end_time / MESH_PERIODS as f64 * k as f64 / samples as f64;
+    let mut worst_jacobian = (0.0, Vec::new());
+    let mut smallest_stable_step = f64::INFINITY;
+    for sample in 0..samples {
+        let t = case.end_time / MESH_PERIODS as f64 * sample as f64 / samples as f64;
         state.advance_to(&mut system, t, case.max_step, &tolerances).unwrap();
         let j = harness::jacobian(&mut system, t, &state.solution);
-        for (re, im) in eigenvalues(j, N) {
+        let mut sample_largest: f64 = 0.0;
+        let mut sample_stable_step = f64::INFINITY;
+        for (re, im) in eigenvalues(j.clone(), STATES) {
             let magnitude = (re * re + im * im).sqrt();
+            if magnitude == 0.0 {
+                continue;
+            }
             if magnitude > worst.0 {
                 worst = (magnitude, re, im);
+                worst_jacobian = (t, j.clone());
+            }
+            sample_largest = sample_largest.max(magnitude);
+            // Positive real parts (the friction's negative damping, if any) have no limit.
+            if re <= 0.0 {
+                sample_stable_step = sample_stable_step.min(stability_limit(re, im) / magnitude);
             }
         }
+        smallest_stable_step = smallest_stable_step.min(sample_stable_step);
+        println!(
+            "  t = {:6.1} µs (mesh phase {:.2}): largest |λ| {sample_largest:.3e} 1/s, stable for h ≤ {:.1} µs",
+            t * 1e6,
+            sample as f64 / samples as f64,
+            sample_stable_step * 1e6
+        );
     }
     let (magnitude, re, im) = worst;
-    let limit = stability_limit(re, im);
-    println!(
-        "iso model: largest |λ| over a mesh period {magnitude:.4e} 1/s (λ = {re:.3e} ± {im:.4e}i, \
-         {:.0} Hz); DOPRI5 limit along it h·|λ| ≤ {limit:.2}",
-        im.abs() / std::f64::consts::TAU
-    );
-    println!(
-        "  at the max step {:.2} µs: h·|λ| = {:.3}; at the mean accepted step at rtol 1e-6 ({:.2} µs): {:.3}; \
-         stability alone would allow h ≤ {:.1} µs",
-        case.max_step * 1e6,
-        case.max_step * magnitude,
-        mean_step * 1e6,
-        mean_step * magnitude,
-        limit / magnitude * 1e6
-    );
-
-    // The 15-DOF model's bearing nodes: linearised Hertzian stiffness at the static load.
-    let model = geardyn::transmission::TorsionalTransmission::new(config).unwrap();
-    let [_, base_wheel] = model.mesh.base_radius();
-    let normal_force = config.operating_point.load_torque / base_wheel;
-    let bearing_config = config.bearing(1);
-    let bearing = BallBearing::from_config(bearing_config, &config.material).unwrap();
-    let shaft = &config.input_shaft;
-    // Bearing 1 takes b/(a + b) of the gear's load (lever rule, MODEL.md §1).
-    let share = shaft.bearing_span_b / (shaft.bearing_span_a + shaft.bearing_span_b);
-    let alpha = model.mesh.operating_pressure_angle();
-    let load_magnitude = share * normal_force;
-    let leg = geardyn::shaft::bending_stiffness(
-        config.material.youngs_modulus,
-        shaft.diameter,
-        shaft.bearing_span_a,
-        shaft.bearing_span_b,
-    ) * share;
-    let node_mass = bearing_config.node_mass;
-    println!(
-        "\nbearing 1: K_b = {:.4e} N/m^1.5, {} balls, clearance {:.1} µm, node mass {node_mass} kg; \
-         static load {load_magnitude:.0} N (mesh force {normal_force:.0} N × {share})",
-        bearing.hertz_constant(),
-        bearing.balls(),
-        bearing.radial_clearance() * 1e6
-    );
-    println!("shaft leg from the pinion to the node: {leg:.4e} N/m");
-    let mut highest: f64 = 0.0;
-    for cage_angle in [0.0, std::f64::consts::PI / bearing.balls() as f64] {
-        // The load on the node along the line of action (direction of no importance with
-        // the balls spread evenly; both extreme cage positions are checked).
-        let load = Vector2::new(alpha.sin(), alpha.cos()) * load_magnitude;
-        let displacement = bearing.static_displacement(load, cage_angle).unwrap();
-        let k = bearing.tangent_stiffness(displacement, cage_angle);
-        let eig = k.symmetric_eigenvalues();
-        let (k_min, k_max) = (eig.min(), eig.max());
-        let omega_max = ((k_max + leg) / node_mass).sqrt();
-        let omega_min = ((k_min + leg) / node_mass).sqrt();
-        highest = highest.max(omega_max);
+    if im == 0.0 {
+        // A real eigenvalue: its eigenvector is the null vector of J − λI (smallest singular value).
+        let (t, j) = &worst_jacobian;
+        let shifted = DMatrix::from_row_slice(STATES, STATES, j) - DMatrix::identity(STATES, STATES) * re;
+        let svd = shifted.svd(false, true);
+        let v_t = svd.v_t.unwrap();
+        let smallest =
+            (0..STATES).min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b])).unwrap();
+        let vector: Vec<f64> = (0..STATES).map(|i| v_t[(smallest, i)]).collect();
+        let mut order: Vec<usize> = (0..STATES).collect();
+        order.sort_by(|&a, &b| vector[b].abs().total_cmp(&vector[a].abs()));
+        let state_name = |i: usize| {
+            if i < DOF {
+                coordinate_name(i)
+            } else if i < 2 * DOF {
+                format!("rate of {}", coordinate_name(i - DOF))
+            } else {
+                "motor θ".into()
+            }
+        };
         println!(
-            "  cage at {:.1}°: displacement {:.2} µm, tangent stiffness {:.3e} … {:.3e} N/m; node on \
-             bearing + leg: {:.0} … {:.0} Hz, h·ω at the max step {:.3}",
-            cage_angle.to_degrees(),
-            displacement.norm() * 1e6,
-            k_min,
-            k_max,
-            omega_min / std::f64::consts::TAU,
-            omega_max / std::f64::consts::TAU,
-            omega_max * case.max_step
+            "  the largest (real) eigenvalue at t = {:.1} µs: eigenvector mostly {}",
+            t * 1e6,
+            order[..5]
+                .iter()
+                .map(|&i| format!("{} {:+.3}", state_name(i), vector[i]))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
-    // Light damping: the node's eigenvalues lie near the imaginary axis, at the damping ratio
-    // of the bearing damper alone on the node (the shaft's material damping adds a little).
-    let damping_ratio = bearing.damping() / (2.0 * node_mass * highest);
-    let limit = stability_limit(-damping_ratio, (1.0 - damping_ratio * damping_ratio).sqrt());
     println!(
-        "  highest node frequency {:.0} Hz, damping ratio {damping_ratio:.3}: DOPRI5 is stable for h ≤ \
-         {:.1} µs (h·ω ≤ {limit:.2}); the max step is {:.2} µs, i.e. h·ω = {:.3}",
-        highest / std::f64::consts::TAU,
-        limit / highest * 1e6,
-        case.max_step * 1e6,
-        highest * case.max_step
-    );
-    // Where stiffness would begin: a mode whose h·ω at the accuracy-driven step exceeds the limit.
-    let stiff_omega = limit / mean_step;
-    let k_node = highest * highest * node_mass;
-    println!(
-        "  stiffness would begin above {:.1} kHz (h·ω > {limit:.2} at the mean step {:.2} µs of rtol 1e-6): \
-         for this node stiffness ({k_node:.3e} N/m) a node mass below {:.4} kg, or {:.0}× the stiffness",
-        stiff_omega / std::f64::consts::TAU / 1e3,
-        mean_step * 1e6,
-        k_node / (stiff_omega * stiff_omega),
-        (stiff_omega / highest).powi(2)
-    );
-    coupled_modes(config, case.max_step, mean_step);
-    for factor in [2.0, 5.0] {
-        let load = Vector2::new(alpha.sin(), alpha.cos()) * load_magnitude * factor;
-        let displacement = bearing.static_displacement(load, 0.0).unwrap();
-        let k_max = bearing.tangent_stiffness(displacement, 0.0).symmetric_eigenvalues().max();
-        let omega = ((k_max + leg) / node_mass).sqrt();
-        println!(
-            "  at {factor}× the load: tangent stiffness {k_max:.3e} N/m, node {:.0} Hz, h·ω = {:.3}",
-            omega / std::f64::consts::TAU,
-            omega * case.max_step
-        );
-    }
-}
-
-/// The highest natural frequency of the 15-DOF model, linearised at the static load along the
-/// line of action (MODEL.md §1: the mesh couples the gear rotations and their translations along
-/// it; bending is isotropic, so the perpendicular direction has no mesh spring and lower
-/// frequencies). DOFs: θp, θw, θL, u_p, u_w (gear centres along the line of action) and the four
-/// bearing nodes along it; the motor end held (imposed speed). Mesh at its double-contact
-/// stiffness, bearings at their tangent stiffness under their static loads.
-fn coupled_modes(config: &Config, max_step: f64, mean_step: f64) {
-    let model = geardyn::transmission::TorsionalTransmission::new(config).unwrap();
-    let [base_pinion, base_wheel] = model.mesh.base_radius();
-    let normal_force = config.operating_point.load_torque / base_wheel;
-    let alpha = model.mesh.operating_pressure_angle();
-    let direction = Vector2::new(alpha.sin(), alpha.cos());
-    const DOFS: usize = 9;
-    let (pinion_angle, wheel_angle, hub_angle, pinion_shift, wheel_shift) = (0, 1, 2, 3, 4);
-    let mut stiffness = DMatrix::<f64>::zeros(DOFS, DOFS);
-    // Mesh: d = r_bp·θp − r_bw·θw + u_p − u_w.
-    let mesh = model.mesh.double_contact_stiffness();
-    let g =
-        [(pinion_angle, base_pinion), (wheel_angle, -base_wheel), (pinion_shift, 1.0), (wheel_shift, -1.0)];
-    for &(i, gi) in &g {
-        for &(j, gj) in &g {
-            stiffness[(i, j)] += mesh * gi * gj;
-        }
-    }
-    let mut add = |i: usize, j: Option<usize>, k: f64, gi: f64, gj: f64| {
-        stiffness[(i, i)] += k * gi * gi;
-        if let Some(j) = j {
-            stiffness[(j, j)] += k * gj * gj;
-            stiffness[(i, j)] += k * gi * gj;
-            stiffness[(j, i)] += k * gi * gj;
-        }
-    };
-    add(pinion_angle, None, model.input_shaft.stiffness, 1.0, 0.0);
-    add(wheel_angle, Some(hub_angle), model.output_shaft.stiffness, 1.0, -1.0);
-    let mut masses = vec![model.pinion.polar_inertia, model.wheel.polar_inertia, model.hub_inertia];
-    masses.extend([model.pinion.mass, model.wheel.mass]);
-    for (gear, (shaft, shift)) in
-        [(&config.input_shaft, pinion_shift), (&config.output_shaft, wheel_shift)].into_iter().enumerate()
-    {
-        let span = shaft.bearing_span_a + shaft.bearing_span_b;
-        let bending = geardyn::shaft::bending_stiffness(
-            config.material.youngs_modulus,
-            shaft.diameter,
-            shaft.bearing_span_a,
-            shaft.bearing_span_b,
-        );
-        for (leg, share) in [shaft.bearing_span_b / span, shaft.bearing_span_a / span].into_iter().enumerate()
-        {
-            let number = 2 * gear + leg + 1;
-            let node = 5 + 2 * gear + leg;
-            let bearing_config = config.bearing(number);
-            let bearing = BallBearing::from_config(bearing_config, &config.material).unwrap();
-            let load = direction * share * normal_force;
-            let displacement = bearing.static_displacement(load, 0.0).unwrap();
-            let tangent = bearing.tangent_stiffness(displacement, 0.0);
-            add(shift, Some(node), bending * share, 1.0, -1.0);
-            add(node, None, (direction.transpose() * tangent * direction)[(0, 0)], 1.0, 0.0);
-            masses.push(bearing_config.node_mass);
-        }
-    }
-    let scale = DMatrix::from_fn(DOFS, DOFS, |i, j| if i == j { 1.0 / masses[i].sqrt() } else { 0.0 });
-    let normalised = &scale * &stiffness * &scale;
-    let mut frequencies: Vec<f64> =
-        normalised.symmetric_eigenvalues().iter().map(|l| l.max(0.0).sqrt()).collect();
-    frequencies.sort_by(f64::total_cmp);
-    let highest = *frequencies.last().unwrap();
-    println!(
-        "\nlinearised 15-DOF model along the line of action (9 DOFs, mesh at double contact): natural \
-         frequencies {} Hz",
-        frequencies
-            .iter()
-            .map(|w| format!("{:.0}", w / std::f64::consts::TAU))
-            .collect::<Vec<_>>()
-            .join(", ")
+        "full Jacobian (central differences) over the first mesh period: largest |λ| {magnitude:.4e} 1/s \
+         (λ = {re:.3e} ± {:.4e}i, {:.0} Hz, ζ = {:.3}); DOPRI5 limit along it h·|λ| ≤ {:.2}",
+        im.abs(),
+        im.abs() / tau,
+        -re / magnitude,
+        stability_limit(re, im)
     );
     println!(
-        "  highest {:.0} Hz: h·ω = {:.3} at the max step {:.2} µs, {:.3} at the mean step {:.2} µs (rtol 1e-6 \
-         on the iso model)",
-        highest / std::f64::consts::TAU,
-        highest * max_step,
-        max_step * 1e6,
-        highest * mean_step,
-        mean_step * 1e6
+        "  h·|λ| = {:.3} at the max step, {:.3} at the mean step; stability alone allows h ≤ {:.1} µs \
+         (smallest over all eigenvalues and samples)\n",
+        magnitude * case.max_step,
+        magnitude * mean_step,
+        smallest_stable_step * 1e6
     );
 }

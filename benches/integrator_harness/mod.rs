@@ -3,8 +3,8 @@
 //! judged against a tight reference. Shared by `benches/integrators.rs` (criterion timings) and
 //! `examples/integrator_comparison.rs` (the table of evaluations, steps and errors).
 //!
-//! Generic over any [`OdeSystem<N>`]: a new model plugs in by building a [`Case`] (see
-//! `torsional_case` in the example and the bench, and the marked place for the 15-DOF model).
+//! Generic over any [`OdeSystem<N>`]; the problem is the 15-DOF transmission at each rung
+//! ([`transmission_case`]).
 
 #![allow(dead_code)]
 
@@ -38,6 +38,9 @@ pub struct Case<S, const N: usize> {
     /// Times where the right-hand side changes character (a tooth pair entering or leaving):
     /// the "restart" variant of our Dopri5 lands on them.
     pub switch_times: Vec<f64>,
+    /// rtol of the reference run (atol a thousandth of it): as tight as the RHS allows (the
+    /// hybrid contact solve converges to a tolerance, so its reference cannot be as tight).
+    pub reference_relative: f64,
 }
 
 impl<S, const N: usize> Case<S, N> {
@@ -213,9 +216,10 @@ pub fn ours<S: OdeSystem<N> + Clone, const N: usize>(
     }
 }
 
-/// Reference: our Dopri5 at a tight tolerance with a tenth of the max step.
+/// Reference: our Dopri5 at the case's tight tolerance with a tenth of the max step.
 pub fn reference<S: OdeSystem<N> + Clone, const N: usize>(case: &Case<S, N>) -> Run<N> {
-    ours(case, 1e-12, 1e-15, case.max_step / 10.0, false)
+    let relative = case.reference_relative;
+    ours(case, relative, 1e-3 * relative, case.max_step / 10.0, false)
 }
 
 struct DeAdapter<'a, S>(&'a RefCell<Counted<S>>);
@@ -551,71 +555,153 @@ pub fn errors<S, const N: usize>(
 }
 
 // ---------------------------------------------------------------------------------------------
-// The problems. Today the `iso` rung's torsional transmission (7 states).
+// The problem: the 15-DOF transmission (31 states) of src/transmission/model.rs, each rung.
 // ---------------------------------------------------------------------------------------------
 
-use geardyn::config::Config;
-use geardyn::transmission::TorsionalTransmission;
+use geardyn::config::{Config, Fidelity};
+use geardyn::contact::{MeshEvaluation, SolveError};
+use geardyn::fe::PairComplianceTables;
+use geardyn::transmission::Forces;
+use geardyn::transmission::Transmission;
+use geardyn::transmission::model::{DOF, MOTOR_ANGLE, STATES, coordinate};
 
-/// The torsional transmission at constant inputs, as the Simulation drives it.
+/// The transmission at constant inputs, as the Simulation drives it (its `Driven`). The mesh
+/// evaluation carries the contact solve's warm start from one evaluation to the next (hence
+/// `&mut self`); a failed solve makes the derivatives NaN, as in the Simulation, and is kept.
 #[derive(Clone)]
-pub struct DrivenTorsional {
-    pub model: Rc<TorsionalTransmission>,
+pub struct DrivenTransmission {
+    pub model: Rc<Transmission>,
     pub input_speed: f64,
     pub load_torque: f64,
+    pub mesh: MeshEvaluation,
+    pub forces: Forces,
+    pub failure: Option<(SolveError, f64)>,
 }
 
-impl OdeSystem<7> for DrivenTorsional {
-    fn derivatives(&mut self, _t: f64, y: &[f64; 7], dy: &mut [f64; 7]) {
-        self.model.derivatives(y, self.input_speed, self.load_torque, dy);
+impl OdeSystem<STATES> for DrivenTransmission {
+    fn derivatives(&mut self, t: f64, y: &[f64; STATES], dy: &mut [f64; STATES]) {
+        if let Err(e) = self.model.derivatives(
+            y,
+            self.input_speed,
+            self.load_torque,
+            &mut self.mesh,
+            &mut self.forces,
+            dy,
+        ) {
+            self.failure.get_or_insert((e, t));
+            dy.fill(f64::NAN);
+        }
     }
 }
 
-/// `mesh_periods` mesh periods at the configured operating point, starting from the
-/// quasi-static equilibrium, with `outputs_per_period` evenly spaced output times per period.
-pub fn torsional_case(
+/// The Simulation's per-state tolerance pattern with rtol = 1 and a length atol of 1 m:
+/// copied from `fn tolerances` in src/transmission/simulation.rs (private there; keep the two
+/// in step). Positions get the length, angles the length at their base radius, rates those
+/// times 2π·5 kHz; no relative part on the absolute angles (MODEL.md §7).
+pub fn simulation_tolerance_pattern(model: &Transmission) -> ([f64; STATES], [bool; STATES]) {
+    use coordinate::*;
+    const RATE_TOLERANCE_FREQUENCY: f64 = std::f64::consts::TAU * 5e3;
+    let mut relative_applies = [true; STATES];
+    let mut scale = [1.0; STATES];
+    for (angle, radius) in [
+        (PINION_ANGLE, model.base_radius[0]),
+        (WHEEL_ANGLE, model.base_radius[1]),
+        (HUB_ANGLE, model.base_radius[1]),
+    ] {
+        relative_applies[angle] = false;
+        scale[angle] = 1.0 / radius;
+    }
+    relative_applies[MOTOR_ANGLE] = false;
+    scale[MOTOR_ANGLE] = 1.0 / model.base_radius[0];
+    let mut absolute = [0.0; STATES];
+    for i in 0..DOF {
+        absolute[i] = scale[i];
+        absolute[DOF + i] = scale[i] * RATE_TOLERANCE_FREQUENCY;
+    }
+    absolute[MOTOR_ANGLE] = scale[MOTOR_ANGLE];
+    (absolute, relative_applies)
+}
+
+/// The FE compliance tables of `config`, computed once for the tabulated and hybrid rungs.
+pub fn compliance(config: &Config) -> PairComplianceTables {
+    PairComplianceTables::compute(config).expect("the default pair's FE compliance")
+}
+
+/// The transmission of `config` at `fidelity`, started at the quasi-static equilibrium
+/// (θp = 0) of the configured operating point: `mesh_periods` mesh periods with
+/// `outputs_per_period` evenly spaced output times per period. The reference is our Dopri5 at
+/// `reference_relative` (atol a thousandth of it, m) with a tenth of the max step.
+pub fn transmission_case(
     config: &Config,
+    fidelity: Fidelity,
+    compliance: Option<PairComplianceTables>,
     mesh_periods: usize,
     outputs_per_period: usize,
-) -> Case<DrivenTorsional, 7> {
-    let model = Rc::new(TorsionalTransmission::new(config).expect("the default configuration builds"));
+    reference_relative: f64,
+) -> Case<DrivenTransmission, STATES> {
+    let config = Config { fidelity, ..config.clone() };
+    let model = Rc::new(
+        Transmission::new(&config, std::path::Path::new("."), compliance).expect("the configuration builds"),
+    );
     let input_speed = config.operating_point.input_speed;
     let load_torque = config.operating_point.load_torque;
-    let mesh_period = model.mesh.mesh_period(input_speed);
+    let mut mesh = MeshEvaluation::default();
+    let start = model
+        .static_equilibrium(0.0, input_speed, load_torque, None, &mut mesh)
+        .expect("the start equilibrium")
+        .state();
+    let mesh_period = model.mesh_period(input_speed);
     let end_time = mesh_periods as f64 * mesh_period;
     let count = mesh_periods * outputs_per_period;
     let output_times = (1..=count).map(|k| end_time * k as f64 / count as f64).collect();
-    // The Simulation's tolerance pattern: model.tolerances(rtol, atol) with rtol = atol = 1.
-    let pattern = model.tolerances(1.0, 1.0);
-    // Stiffness switches of the drive flanks (src/contact/lumped.rs): the C¹ steps of width
+    let (absolute_scale, relative_applies) = simulation_tolerance_pattern(&model);
+    // Stiffness switches of the iso law (src/contact/lumped.rs): the C¹ steps of width
     // TRANSITION_WIDTH around the entry (phase 0) and the exit (phase ε − 1) of a pair; the
-    // pinion turns at ≈ the input speed from θp = 0.
-    let geometry = geardyn::geometry::PairGeometry::from_config(config).expect("geometry");
-    let exit_phase = geometry.rounded_tip.contact_ratio - 1.0;
-    let half = 0.5 * geardyn::contact::lumped::TRANSITION_WIDTH;
-    let mut switch_times: Vec<f64> = (0..=mesh_periods)
-        .flat_map(|k| {
-            [-half, half, exit_phase - half, exit_phase + half].map(|phase| (k as f64 + phase) * mesh_period)
-        })
-        .filter(|&t| t > 0.0 && t < end_time)
-        .collect();
-    switch_times.sort_by(f64::total_cmp);
-    let output_model = Rc::clone(&model);
+    // pinion turns at ≈ the input speed from θp = 0. The tabulated and hybrid rungs have no
+    // fixed switch times (they depend on the load), so no restart variant there.
+    let mut switch_times = Vec::new();
+    if let (Fidelity::Iso, geardyn::transmission::MeshModel::Lumped(lumped)) = (fidelity, &model.mesh) {
+        let geometry = geardyn::geometry::PairGeometry::from_config(&config).expect("geometry");
+        let exit_phase = geometry.rounded_tip.contact_ratio - 1.0;
+        let half = 0.5 * geardyn::contact::lumped::TRANSITION_WIDTH;
+        for k in -1..=mesh_periods as i64 + 1 {
+            for phase in [-half, half, exit_phase - half, exit_phase + half] {
+                let angle = lumped.pinion_angle_at_phase(phase) + k as f64 * mesh_period * input_speed;
+                let time = angle / input_speed;
+                if time > 0.0 && time < end_time {
+                    switch_times.push(time);
+                }
+            }
+        }
+        switch_times.sort_by(f64::total_cmp);
+    }
+    let base_radius = model.base_radius;
+    let name = match fidelity {
+        Fidelity::Iso => "iso",
+        Fidelity::Tabulated => "tabulated",
+        Fidelity::Hybrid => "hybrid",
+    };
     Case {
-        name: format!("iso torsional transmission, {mesh_periods} mesh periods"),
-        system: DrivenTorsional { model: Rc::clone(&model), input_speed, load_torque },
-        start: model.equilibrium(input_speed, load_torque),
+        name: format!("15-DOF transmission, {name} mesh, {mesh_periods} mesh periods"),
+        system: DrivenTransmission {
+            model: Rc::clone(&model),
+            input_speed,
+            load_torque,
+            mesh,
+            forces: Forces::default(),
+            failure: None,
+        },
+        start,
         end_time,
         max_step: config.solver.max_step_mesh_fraction * mesh_period,
         output_times,
-        output: Rc::new(move |y| output_model.response(y, input_speed).mesh.deflection),
-        absolute_scale: pattern.absolute,
-        relative_applies: pattern.relative_applies,
+        // TE = r_bp·θp − r_bw·θw, as every rung's MeshEvaluation reports it.
+        output: Rc::new(move |y| {
+            base_radius[0] * y[coordinate::PINION_ANGLE] - base_radius[1] * y[coordinate::WHEEL_ANGLE]
+        }),
+        absolute_scale,
+        relative_applies,
         switch_times,
+        reference_relative,
     }
 }
-
-// The 15-DOF model (30 states, bearings, hybrid contact) plugs in here: a `Case<S, 30>` with
-// its `OdeSystem<30>` (inputs held constant as above), its start state, its tolerance pattern,
-// the same max step and output times, and the transmission error as the output. Every runner
-// above is generic over the system and N; add its case to the example's and the bench's lists.

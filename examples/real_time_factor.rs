@@ -1,0 +1,55 @@
+//! Real-time factors of the three rungs at the default operating point (1500 rpm, 300 N·m),
+//! measured in one run: `Simulation` for 0.2 s simulated time with communication steps of
+//! 1e-4 s (as the FMU is driven), from the equilibrium. Building the model (FE compliance,
+//! tabulation) is timed apart; the real-time factor is wall time / simulated time (below 1:
+//! faster than real time). docs/integrators.md quotes the figures.
+//!
+//! `cargo run --release --example real_time_factor`
+
+use geardyn::config::{Config, Fidelity};
+use geardyn::transmission::{Inputs, Simulation};
+use std::time::Instant;
+
+const SIMULATED_TIME: f64 = 0.2;
+const COMMUNICATION_STEP: f64 = 1e-4;
+
+fn main() {
+    let config = Config::default();
+    let inputs = Inputs::constant(config.operating_point.input_speed, config.operating_point.load_torque);
+    println!(
+        "{} rad/s, {} N·m, {SIMULATED_TIME} s simulated in steps of {COMMUNICATION_STEP} s, rtol {:e}, atol {:e} m\n",
+        inputs.input_speed,
+        inputs.load_torque,
+        config.solver.relative_tolerance,
+        config.solver.absolute_tolerance
+    );
+    println!("| fidelity | build s | wall s | real-time factor | accepted | rejected | µs / step |");
+    println!("|---|---|---|---|---|---|---|");
+    let mut walls = Vec::new();
+    for (name, fidelity) in
+        [("iso", Fidelity::Iso), ("tabulated", Fidelity::Tabulated), ("hybrid", Fidelity::Hybrid)]
+    {
+        let config = Config { fidelity, ..config.clone() };
+        let begin = Instant::now();
+        let mut simulation = Simulation::new(&config, 0.0, inputs).expect("the default configuration runs");
+        let build = begin.elapsed().as_secs_f64();
+        let steps = (SIMULATED_TIME / COMMUNICATION_STEP).round() as usize;
+        let begin = Instant::now();
+        for k in 1..=steps {
+            simulation.advance_to(k as f64 * COMMUNICATION_STEP).expect("the simulation advances");
+        }
+        let wall = begin.elapsed().as_secs_f64();
+        let (accepted, rejected) = simulation.step_counts();
+        println!(
+            "| {name} | {build:.2} | {wall:.3} | {:.3} | {accepted} | {rejected} | {:.2} |",
+            wall / SIMULATED_TIME,
+            wall / (accepted + rejected) as f64 * 1e6
+        );
+        walls.push(wall);
+    }
+    println!(
+        "\nhybrid / tabulated wall time: {:.2}; hybrid / iso: {:.2}",
+        walls[2] / walls[1],
+        walls[2] / walls[0]
+    );
+}
