@@ -5,9 +5,7 @@ mod bodies;
 pub mod integrator;
 pub mod model;
 mod simulation;
-mod torsional;
 
 pub use bodies::GearBody;
 pub use model::{Drive, Equilibrium, Forces, MeshModel, ModelError, StaticError, Transmission};
 pub use simulation::{Inputs, Outputs, Simulation, SimulationError, SimulationState};
-pub use torsional::{TorsionalState, TorsionalTransmission};
