@@ -70,6 +70,17 @@ fn main() {
             if default_only { &[(1e-6, 1e-9)] } else { &[(1e-6, 1e-9), (1e-4, 1e-7), (1e-8, 1e-11)] };
         let mean_step = compare(&case, tolerance_pairs, repetitions);
         stiffness(&case, mean_step);
+        if fidelity == Fidelity::Hybrid {
+            // Which part of the hybrid mesh's damping is friction: the same without it.
+            let mut frictionless = config.clone();
+            frictionless.friction.coefficient = 0.0;
+            let without =
+                harness::transmission_case(&frictionless, fidelity, tables.clone(), 1, 1, reference_relative);
+            println!(
+                "without friction (coefficient 0): mesh damping along the line of action {:.4e} N·s/m\n",
+                mesh_damping(&without).0
+            );
+        }
     }
 }
 
@@ -204,6 +215,30 @@ fn eigenvalues(matrix: Vec<f64>, n: usize) -> Vec<(f64, f64)> {
     m.complex_eigenvalues().iter().map(|z| (z.re, z.im)).collect()
 }
 
+/// The mesh's viscous damping along the line of action at the start equilibrium,
+/// −∂Q_θp/∂ω_p / r_bp² by a central difference of the pinion rate (friction, squeeze film or the
+/// lumped damper, whatever the rung has), N·s/m; and the gears' equivalent mass along it, kg.
+fn mesh_damping(case: &Case<DrivenTransmission, STATES>) -> (f64, f64) {
+    let model = &case.system.model;
+    let (q, v) = split(&case.start);
+    let r_bp = model.base_radius[0];
+    let mut evaluation = case.system.mesh;
+    let mut torque = |change: f64| {
+        let mut rates = *v;
+        rates[2] += change;
+        model
+            .mesh
+            .evaluate(&geardyn::transmission::Transmission::mesh_state(q, &rates), &mut evaluation)
+            .unwrap();
+        evaluation.generalised_force[2]
+    };
+    let speed_step = 1e-4 / r_bp;
+    let damping = -(torque(speed_step) - torque(-speed_step)) / (2.0 * speed_step) / (r_bp * r_bp);
+    let [j_p, j_w] = [model.pinion.polar_inertia, model.wheel.polar_inertia];
+    let r_bw = model.base_radius[1];
+    (damping, j_p * j_w / (j_p * r_bw * r_bw + j_w * r_bp * r_bp))
+}
+
 /// Names of the 15 coordinates (src/transmission/model.rs `coordinate`).
 fn coordinate_name(i: usize) -> String {
     match i {
@@ -269,29 +304,12 @@ fn stiffness(case: &Case<DrivenTransmission, STATES>, mean_step: f64) {
         highest * mean_step,
         mean_step * 1e6
     );
-    // The mesh's viscous damping along the line of action at the equilibrium: −∂Q_θp/∂ω_p / r_bp²
-    // by a central difference of the pinion rate (friction, squeeze film or the lumped damper).
-    let (q, v) = split(&case.start);
-    let r_bp = model.base_radius[0];
-    let mut evaluation = case.system.mesh;
-    let mut torque = |change: f64| {
-        let mut rates = *v;
-        rates[2] += change;
-        model
-            .mesh
-            .evaluate(&geardyn::transmission::Transmission::mesh_state(q, &rates), &mut evaluation)
-            .unwrap();
-        evaluation.generalised_force[2]
-    };
-    let speed_step = 1e-4 / r_bp;
-    let damping = -(torque(speed_step) - torque(-speed_step)) / (2.0 * speed_step) / (r_bp * r_bp);
-    let [j_p, j_w] = [model.pinion.polar_inertia, model.wheel.polar_inertia];
-    let r_bw = model.base_radius[1];
-    let equivalent_mass = j_p * j_w / (j_p * r_bw * r_bw + j_w * r_bp * r_bp);
+    let (damping, equivalent_mass) = mesh_damping(case);
     println!(
         "mesh damping along the line of action at the equilibrium {damping:.4e} N·s/m; over the gears' \
-         equivalent mass {equivalent_mass:.4} kg: c/m = {:.3e} 1/s",
-        damping / equivalent_mass
+         equivalent mass {equivalent_mass:.4} kg: c/m = {:.3e} 1/s; critical 2·√(k·m) = {:.4e} N·s/m",
+        damping / equivalent_mass,
+        2.0 * (case.system.mesh.mesh_stiffness * equivalent_mass).sqrt()
     );
     // The full Jacobian along the first mesh period (single and double contact).
     let mut system = case.system.clone();
