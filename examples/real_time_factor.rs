@@ -1,7 +1,7 @@
 //! Real-time factors of the three rungs at the default operating point (1500 rpm, 300 N·m),
 //! measured in one run: `Simulation` for 0.2 s simulated time with communication steps of
 //! 1e-4 s (as the FMU is driven), from the equilibrium. Building the model (FE compliance,
-//! tabulation) is timed apart; the real-time factor is wall time / simulated time (below 1:
+//! tabulation) is timed apart; the real-time factor is simulated time / wall time (above 1:
 //! faster than real time). docs/integrators.md quotes the figures.
 //!
 //! `cargo run --release --example real_time_factor`
@@ -42,7 +42,7 @@ fn main() {
         let (accepted, rejected) = simulation.step_counts();
         println!(
             "| {name} | {build:.2} | {wall:.3} | {:.3} | {accepted} | {rejected} | {:.2} |",
-            wall / SIMULATED_TIME,
+            SIMULATED_TIME / wall,
             wall / (accepted + rejected) as f64 * 1e6
         );
         walls.push(wall);

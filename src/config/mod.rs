@@ -89,7 +89,7 @@ pub struct Config {
     pub friction: FrictionConfig,
     /// Lubricant for squeeze-film damping (MODEL.md §5).
     pub lubricant: LubricantConfig,
-    /// Mesh damping of the lumped (iso and tabulated) mesh models.
+    /// Mesh damping of every rung (the hybrid rung shares it among its loaded pairs).
     pub mesh: MeshConfig,
     /// Bearings 1, 2 on the input shaft and 3, 4 on the output shaft (MODEL.md §6).
     pub bearing: Vec<BearingConfig>,
@@ -213,7 +213,7 @@ pub struct LubricantConfig {
     pub pressure_viscosity: f64,
 }
 
-/// Lumped mesh damping (iso and tabulated mesh models).
+/// Mesh damping: viscous, along the line of action (iso, tabulated; the loaded pairs of hybrid).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MeshConfig {

@@ -168,6 +168,11 @@ pub struct HybridMesh {
     /// Pairs open by more than this plus twice the deepest overlap cannot close; their
     /// coupling is not looked up, m.
     pub coupling_cutoff: f64,
+    /// Viscous damping of the loaded mesh along the line of action, N·s/m, shared by the
+    /// loaded pairs in proportion to their force; it also caps the squeeze film of approaching
+    /// pairs. 0 until the transmission sets it (from the mesh damping ratio, as for the
+    /// lumped rungs).
+    pub contact_damping: f64,
 }
 
 impl HybridMesh {
@@ -217,6 +222,7 @@ impl HybridMesh {
             base_radius: relations.base_radius,
             candidate_margin: 0.1 * relations.base_pitch,
             coupling_cutoff: 20e-6,
+            contact_damping: 0.0,
         })
     }
 
@@ -403,6 +409,7 @@ impl HybridMesh {
         let mut generalised = [0.0; COORDINATES];
         let mut stiffness = [[0.0; COORDINATES]; COORDINATES];
         let (mut normal_force, mut power, mut in_contact) = (0.0, 0.0, 0);
+        let total_force: f64 = solution.force[..n].iter().sum();
         let separation = &self.separation_model;
         for i in 0..n {
             let c = &candidates.pairs[i];
@@ -421,22 +428,23 @@ impl HybridMesh {
             let curvature_w = if g.kind == ContactKind::WheelTip { rounding_w } else { g.wheel_roll_length };
             let entrainment = 0.5 * (v[2].abs() * curvature_p + v[5].abs() * curvature_w);
             let oil = &self.lubricant;
+            // Damping along the normal (MODEL.md §5, choice). Reynolds' squeeze flow between a
+            // rigid cylinder and a plane holds for teeth approaching through the oil; in a
+            // loaded EHL conjunction it overestimates the damping many times (with the EHL film
+            // it gives ζ ≈ 1.3 per pair here, where lubricated gear meshes measure 0.03–0.17).
+            // So loaded pairs share the mesh damping of the ladder's ratio ζ by their load, and
+            // the squeeze film of approaching pairs is capped at that damping.
             let mut squeeze = 0.0;
             if force > 0.0 {
-                let film = oil.film_thickness(
-                    entrainment,
-                    g.equivalent_radius,
-                    force / self.face_width,
-                    self.contact_modulus,
-                );
                 // A separating loaded film cavitates: no more suction than the load itself.
-                squeeze = squeeze_force(oil.viscosity, self.face_width, g.equivalent_radius, film, approach)
-                    .max(-force);
+                squeeze = (self.contact_damping * force / total_force * approach).max(-force);
                 in_contact += 1;
             } else if approach > 0.0 && solution.gap[i] < oil.cutoff_gap {
                 let film = solution.gap[i].max(0.0)
                     + oil.film_thickness(entrainment, g.equivalent_radius, 1e3, self.contact_modulus);
-                squeeze = squeeze_force(oil.viscosity, self.face_width, g.equivalent_radius, film, approach);
+                let reynolds =
+                    squeeze_force(oil.viscosity, self.face_width, g.equivalent_radius, film, approach);
+                squeeze = reynolds.min(self.contact_damping * approach);
             }
             let friction =
                 friction_force(self.friction_coefficient, self.friction_smoothing_speed, force, sliding);

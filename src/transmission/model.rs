@@ -191,6 +191,9 @@ impl Transmission {
                 let hybrid =
                     HybridMesh::with_compliance(config, base_folder, compliance).map_err(ModelError::Mesh)?;
                 if config.fidelity == Fidelity::Hybrid {
+                    // Loaded pairs are damped as the iso rung's mesh (contact/mesh.rs).
+                    let mut hybrid = hybrid;
+                    hybrid.contact_damping = LumpedMesh::new(config, &geometry, equivalent_mass)?.damping();
                     MeshModel::Hybrid(Box::new(hybrid))
                 } else {
                     // The hybrid mesh's quasi-static response over angle × torque, tabulated.
