@@ -44,7 +44,7 @@ fn round_trip(snapshot: &Snapshot) {
 pub fn wrap_payload(payload: &[u8], guid: &str) -> Vec<u8> {
     let mut blob = Vec::with_capacity(payload.len() + 80);
     blob.extend_from_slice(b"GEARDYN\0");
-    blob.extend_from_slice(&1u32.to_le_bytes());
+    blob.extend_from_slice(&fmu_state::BLOB_VERSION.to_le_bytes());
     blob.extend_from_slice(&(guid.len() as u32).to_le_bytes());
     blob.extend_from_slice(guid.as_bytes());
     blob.extend_from_slice(&(payload.len() as u64).to_le_bytes());

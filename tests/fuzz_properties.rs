@@ -10,7 +10,14 @@ use geardyn::transmission::{Inputs, Simulation};
 use proptest::prelude::*;
 use std::path::Path;
 
+/// A valid blob of the default transmission, built once (the hybrid model computes its FE
+/// compliance, 0.2 s; the properties run thousands of cases).
 fn valid_blob() -> Vec<u8> {
+    static BLOB: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    BLOB.get_or_init(build_valid_blob).clone()
+}
+
+fn build_valid_blob() -> Vec<u8> {
     let config = Config::default();
     let inputs = Inputs::constant(157.0, 300.0);
     let mut simulation = Simulation::new(&config, 0.0, inputs).unwrap();
