@@ -1,9 +1,12 @@
 //! Analyses built on the transmission (MODEL.md §8): spectra, and the quasi-static
-//! equilibrium of the mesh along a mesh cycle (rigid supports for now).
+//! equilibrium along a mesh cycle (mesh only with rigid supports, or the whole transmission), and
+//! the linearised modes.
 
+pub mod modes;
 pub mod quasi_static;
 pub mod spectrum;
 
 pub use quasi_static::{
-    CycleSummary, QuasiStaticError, QuasiStaticPoint, equilibrium, mesh_cycle, summarise,
+    CycleSummary, FlexiblePoint, QuasiStaticError, QuasiStaticPoint, equilibrium, flexible_mesh_cycle,
+    mesh_cycle, summarise,
 };

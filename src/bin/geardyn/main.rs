@@ -6,6 +6,7 @@ mod fmu_importer;
 mod geometry_cmd;
 mod harris_cmd;
 mod mesh_cmd;
+mod modes_cmd;
 mod progress;
 mod quasi_static_cmd;
 mod simulate_cmd;
@@ -36,6 +37,9 @@ enum Command {
     Mesh(mesh_cmd::MeshArgs),
     /// Loaded static TE, mesh stiffness and load per pair along a mesh cycle (CSV, plots).
     QuasiStatic(quasi_static_cmd::Args),
+    /// Natural frequencies and mode shapes linearised around the quasi-static equilibrium (table,
+    /// modes.csv).
+    Modes(modes_cmd::Args),
     /// Harris map: TE peak-to-peak against torque for several tip relief amounts.
     Harris(harris_cmd::Args),
     /// A dynamic run of the library model (no FMU): CSV, plots of TE, spectra, bearing forces
@@ -68,6 +72,7 @@ fn main() -> ExitCode {
         Command::Geometry(args) => geometry_cmd::run(&args),
         Command::Mesh(args) => mesh_cmd::run(&args),
         Command::QuasiStatic(args) => quasi_static_cmd::run(&args),
+        Command::Modes(args) => modes_cmd::run(&args),
         Command::Harris(args) => harris_cmd::run(&args),
         Command::Simulate(args) => simulate_cmd::run(args),
         Command::Sweep(args) => sweep_cmd::run(args),

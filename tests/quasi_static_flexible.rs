@@ -1,0 +1,166 @@
+//! Quasi-static equilibrium of the whole transmission (MODEL.md §8) against the mesh-only one
+//! with rigid supports: stiff supports give the rigid TE, the default supports add their
+//! compliance along the line of action (series springs: bending legs and bearings, lever rule).
+
+use geardyn::analysis::{flexible_mesh_cycle, mesh_cycle};
+use geardyn::bearing::BallBearing;
+use geardyn::config::{Config, Fidelity};
+use geardyn::contact::{HybridMesh, MeshEvaluation};
+use geardyn::transmission::Transmission;
+use geardyn::transmission::model::coordinate::*;
+use nalgebra::{Matrix2, Vector2};
+use std::path::Path;
+
+/// Pinion torque, N·m (300 N·m on the wheel side of the FZG C pair, ratio 24/16).
+const PINION_TORQUE: f64 = 200.0;
+
+fn hybrid() -> Config {
+    Config { fidelity: Fidelity::Hybrid, ..Config::default() }
+}
+
+/// Rigid and flexible TE at the roll lengths `rolls` of pinion tooth 0.
+fn both(config: &Config, model: &Transmission, torque: f64, rolls: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let mesh = HybridMesh::from_config(config, Path::new(".")).unwrap();
+    let pitch = mesh.pitch_point_roll_length();
+    let rigid = mesh_cycle(&mesh, torque, rolls).unwrap();
+    let angles: Vec<f64> = rolls.iter().map(|r| (r - pitch) / mesh.base_radius[0]).collect();
+    let flexible = flexible_mesh_cycle(model, torque, &angles).unwrap();
+    (
+        rigid.iter().map(|p| p.transmission_error).collect(),
+        flexible.iter().map(|p| p.transmission_error).collect(),
+        angles,
+    )
+}
+
+fn pitch_rolls(config: &Config) -> Vec<f64> {
+    let mesh = HybridMesh::from_config(config, Path::new(".")).unwrap();
+    let pitch = mesh.pitch_point_roll_length();
+    // Around the pitch point (single contact for the FZG C pair) and a little either side.
+    [-1.5e-3, 0.0, 1.5e-3].iter().map(|d| pitch + d).collect()
+}
+
+/// With the supports 10⁴ times stiffer (no clearance, a Hertz constant 10⁶ times the
+/// catalogue's, the shafts 10⁴ times stiffer in bending) the support compliance along the line
+/// of action drops from 1.1e-8 to ~1.1e-12 m/N: at 5.9 kN of mesh force the flexible TE is the
+/// rigid one within that compliance times the force (~7 nm, against 96 µm with the default
+/// supports) times 3/2: without clearance a bearing's deflection goes as F^(2/3), its secant
+/// compliance is 3/2 its tangent one (the bending legs are linear), plus the static solves'
+/// resolution (1e-10 m).
+#[test]
+fn stiff_supports_give_the_rigid_transmission_error() {
+    let config = hybrid();
+    let mut model = Transmission::new(&config, Path::new("."), None).unwrap();
+    // Beyond the configuration's range of K_b: the bearings are replaced on the built model.
+    for bearing in &mut model.bearings {
+        *bearing = BallBearing::new(
+            bearing.balls(),
+            0.0,
+            1e6 * bearing.hertz_constant(),
+            bearing.damping(),
+            bearing.cage_speed(1.0),
+        )
+        .unwrap();
+    }
+    for shaft in [&mut model.input_shaft, &mut model.output_shaft] {
+        shaft.bending.leg_a.stiffness *= 1e4;
+        shaft.bending.leg_b.stiffness *= 1e4;
+    }
+    let rolls = pitch_rolls(&config);
+    let (rigid, flexible, angles) = both(&config, &model, PINION_TORQUE, &rolls);
+    for ((r, f), &angle) in rigid.iter().zip(&flexible).zip(&angles) {
+        let (compliance, force) = line_of_action_compliance(&model, angle, PINION_TORQUE);
+        eprintln!("stiff: rigid {r:e} flexible {f:e} diff {:e} bound {:e}", f - r, compliance * force);
+        assert!((f - r).abs() < 1.5 * compliance * force + 1e-10, "rigid {r} m, flexible {f} m");
+    }
+}
+
+/// Compliance of one gear centre, 2×2 m/N: each bending leg in series with its bearing (the
+/// bearing's tangent stiffness at its static load, lever-rule share), the two paths in parallel.
+fn support_compliance(model: &Transmission, q: &[f64; 15], gear: usize) -> Matrix2<f64> {
+    let (shaft, first) = if gear == PINION_X { (&model.input_shaft, 1) } else { (&model.output_shaft, 3) };
+    let mut stiffness = Matrix2::zeros();
+    for (leg, k) in [(&shaft.bending.leg_a, first), (&shaft.bending.leg_b, first + 1)] {
+        let node = Vector2::new(q[bearing_x(k)], q[bearing_x(k) + 1]);
+        let shaft_angle = if k <= 2 { q[PINION_ANGLE] } else { -q[WHEEL_ANGLE] };
+        let bearing = &model.bearings[k - 1];
+        let bearing_stiffness = bearing.tangent_stiffness(node, bearing.cage_speed(shaft_angle));
+        let path = Matrix2::identity() / leg.stiffness + bearing_stiffness.try_inverse().unwrap();
+        stiffness += path.try_inverse().unwrap();
+    }
+    stiffness.try_inverse().unwrap()
+}
+
+/// Support compliance of both gear centres along the line of action e (the direction of the
+/// mesh force on the pinion), eᵀ(C_p + C_w)e, m/N, and the mesh force, N, at the static
+/// equilibrium under `pinion_torque`.
+fn line_of_action_compliance(model: &Transmission, angle: f64, pinion_torque: f64) -> (f64, f64) {
+    let load_torque = pinion_torque * model.base_radius[1] / model.base_radius[0];
+    let mut evaluation = MeshEvaluation::default();
+    let equilibrium = model.static_equilibrium(angle, 0.0, load_torque, None, &mut evaluation).unwrap();
+    let q = equilibrium.coordinates;
+    let on_pinion = Vector2::new(evaluation.generalised_force[0], evaluation.generalised_force[1]);
+    let e = on_pinion.normalize();
+    let compliance = (e.transpose()
+        * (support_compliance(model, &q, PINION_X) + support_compliance(model, &q, WHEEL_X))
+        * e)[0];
+    (compliance, on_pinion.norm())
+}
+
+/// The default supports: the extra TE dTE_flex/dW − dTE_rigid/dW per newton of mesh force is the
+/// compliance of both gear centres along the line of action e (the direction of the mesh force
+/// on the pinion), eᵀ(C_p + C_w)e, each C the series springs of `support_compliance` at the
+/// static load. Checked as a central difference over ±5 % of the load: the bearing stiffness
+/// (∝ F^(1/3)) varies by ±1.7 % over it, a first-order error that the central difference
+/// cancels; what remains is the contact's shift along the flank as the wheel turns further
+/// (mesh stiffness slope over ~2 µm/r_bw, < 1 %) and the tangent stiffness's cage angle
+/// (loaded balls): 3 %. The absolute extra TE is larger: it includes the clearance taken up.
+#[test]
+fn default_supports_add_their_compliance_along_the_line_of_action() {
+    let config = hybrid();
+    let model = Transmission::new(&config, Path::new("."), None).unwrap();
+    let rolls = pitch_rolls(&config);
+    let step = 0.05;
+    let (rigid_low, flexible_low, angles) = both(&config, &model, PINION_TORQUE * (1.0 - step), &rolls);
+    let (rigid_high, flexible_high, _) = both(&config, &model, PINION_TORQUE * (1.0 + step), &rolls);
+    let (rigid, flexible, _) = both(&config, &model, PINION_TORQUE, &rolls);
+    for (i, &angle) in angles.iter().enumerate() {
+        let load_torque = PINION_TORQUE * model.base_radius[1] / model.base_radius[0];
+        let mut evaluation = MeshEvaluation::default();
+        let equilibrium = model.static_equilibrium(angle, 0.0, load_torque, None, &mut evaluation).unwrap();
+        let q = equilibrium.coordinates;
+        let on_pinion = Vector2::new(evaluation.generalised_force[0], evaluation.generalised_force[1]);
+        let force = on_pinion.norm();
+        let e = on_pinion / force;
+        let compliance = (e.transpose()
+            * (support_compliance(&model, &q, PINION_X) + support_compliance(&model, &q, WHEEL_X))
+            * e)[0];
+        let delta_force = 2.0 * step * force;
+        let measured = ((flexible_high[i] - rigid_high[i]) - (flexible_low[i] - rigid_low[i])) / delta_force;
+        eprintln!(
+            "angle {angle}: support share {:e} m, compliance {compliance:e} measured {measured:e} force {force}",
+            flexible[i] - rigid[i]
+        );
+        assert!((measured / compliance - 1.0).abs() < 0.01, "{measured:e} vs {compliance:e} m/N");
+        // Absolute: the bearings' static displacements under their lever-rule shares (clearance
+        // and Hertz secant), each gear centre ahead of its nodes by its load over the bending.
+        let centre = |gear: usize, load: Vector2<f64>| {
+            let (shaft, first) =
+                if gear == PINION_X { (&model.input_shaft, 1) } else { (&model.output_shaft, 3) };
+            let (leg_a, leg_b) = (shaft.bending.leg_a.stiffness, shaft.bending.leg_b.stiffness);
+            let total = leg_a + leg_b;
+            let mut weighted = Vector2::zeros();
+            for (k, leg) in [(first, leg_a), (first + 1, leg_b)] {
+                let shaft_angle = if k <= 2 { q[PINION_ANGLE] } else { -q[WHEEL_ANGLE] };
+                let bearing = &model.bearings[k - 1];
+                let node =
+                    bearing.static_displacement(load * leg / total, bearing.cage_speed(shaft_angle)).unwrap();
+                weighted += node * leg;
+            }
+            (weighted + load) / total
+        };
+        let estimate = e.dot(&(centre(PINION_X, on_pinion) - centre(WHEEL_X, -on_pinion)));
+        eprintln!("absolute: measured {:e} estimate {estimate:e}", flexible[i] - rigid[i]);
+        assert!(((flexible[i] - rigid[i]) / estimate - 1.0).abs() < 0.01);
+        assert!(flexible[i] - rigid[i] > compliance * force);
+    }
+}
