@@ -33,6 +33,57 @@ fn quasi_static_writes_csv_plots_and_a_json_summary() {
     }
 }
 
+/// Flexible supports (the default) against rigid: the CSV carries orbits and bearing forces,
+/// the supports add TE (their compliance along the line of action), and the bearings together
+/// carry the mesh force W = T/r_bp (r_bp = 33.8 mm for the FZG C pinion: 5.9 kN at 200 N·m).
+#[test]
+fn flexible_supports_add_orbits_and_bearing_forces() {
+    let folder = tempfile::tempdir().unwrap();
+    let run = |supports: &str| {
+        let output = Command::new(env!("CARGO_BIN_EXE_geardyn"))
+            .args([
+                "quasi-static",
+                "--torque",
+                "200",
+                "--json",
+                "--samples",
+                "12",
+                "--supports",
+                supports,
+                "--out",
+            ])
+            .arg(folder.path())
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        serde_json::from_slice::<serde_json::Value>(&output.stdout).unwrap()["torques"][0].clone()
+    };
+    let rigid = run("rigid");
+    let flexible = run("flexible");
+    assert_eq!(flexible["supports"], "flexible");
+    let te = |s: &serde_json::Value, key: &str| s[key].as_f64().unwrap();
+    assert!(
+        (te(&flexible, "rigid_mean_transmission_error_m") - te(&rigid, "mean_transmission_error_m")).abs()
+            < 1e-12
+    );
+    assert!(te(&flexible, "mean_transmission_error_m") > te(&rigid, "mean_transmission_error_m") + 1e-6);
+    let total: f64 = (0..4)
+        .map(|k| {
+            let f = &flexible["mean_bearing_forces_n"][k];
+            (f[0].as_f64().unwrap().powi(2) + f[1].as_f64().unwrap().powi(2)).sqrt()
+        })
+        .sum();
+    // Both shafts carry W: the four bearings 2W.
+    let radius = 0.5 * 4.5e-3 * 16.0 * 20f64.to_radians().cos();
+    assert!((total / (2.0 * 200.0 / radius) - 1.0).abs() < 0.02, "{total}");
+    let csv = std::fs::read_to_string(folder.path().join("quasi_static_200Nm.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.contains("pinion_x_m,pinion_y_m,wheel_x_m,wheel_y_m,bearing1_force_x_n"), "{header}");
+    for stem in ["quasi_static_orbits.png", "quasi_static_bearing_forces.png"] {
+        assert!(folder.path().join(stem).metadata().unwrap().len() > 1000);
+    }
+}
+
 #[test]
 fn harris_writes_its_map() {
     let folder = tempfile::tempdir().unwrap();
