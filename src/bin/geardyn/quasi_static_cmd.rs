@@ -26,9 +26,13 @@ pub struct Args {
     /// Folder for the CSV files and plots.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
-    /// Samples over the mesh cycle.
+    /// Samples over the mesh cycle (or the revolution).
     #[arg(long, default_value_t = 120)]
     pub samples: usize,
+    /// Over one pinion revolution instead of one mesh cycle (the bearings' cages turn, the
+    /// loaded balls change).
+    #[arg(long)]
+    pub revolution: bool,
     /// `flexible`: the whole transmission (shafts, bearings with clearance; hybrid mesh);
     /// `rigid`: the mesh alone on fixed centres.
     #[arg(long, value_enum, default_value_t = Supports::Flexible)]
@@ -196,7 +200,13 @@ pub fn run(args: &Args) -> Result<(), String> {
     let (pair, mesh, model) = built?;
     let progress = args.output.bar(args.torque.len() as u64, "torques");
     let folder = crate::output_folder(&args.out)?;
-    let rolls = cycle_rolls(&pair, args.samples);
+    let rolls = if args.revolution {
+        let n = args.samples.max(2);
+        let span = pair.relations.base_pitch * f64::from(pair.gears[0].teeth);
+        (0..n).map(|i| pair.sharp_tip.start + span * i as f64 / n as f64).collect()
+    } else {
+        cycle_rolls(&pair, args.samples)
+    };
     let pitch_point = mesh.pitch_point_roll_length();
     let angles: Vec<f64> = rolls.iter().map(|r| (r - pitch_point) / mesh.base_radius[0]).collect();
     let mut summaries = Vec::new();
@@ -343,7 +353,10 @@ pub fn run(args: &Args) -> Result<(), String> {
     if flexible {
         let figure = LineFigure {
             axes: Axes {
-                title: "Gear centre orbits over the mesh cycle".into(),
+                title: format!(
+                    "Gear centre orbits over {}",
+                    if args.revolution { "a pinion revolution" } else { "the mesh cycle" }
+                ),
                 x_label: "x (µm)".into(),
                 y_label: "y (µm)".into(),
                 x: padded_range(orbit_series.iter().flat_map(|(_, p)| p.iter().map(|q| q.0))),
