@@ -76,20 +76,31 @@ fn rigid_supports(fidelity: Fidelity) -> Transmission {
 /// θw = −r_bw√m_eq/J_w, the hub at rest 30 wheel inertias away and far below in frequency) the
 /// input shaft k_in (to the held motor end) and the output shaft k_out (to the hub) add
 /// Δω² = k_in θp² + k_out θw² to first order. The bound on the relative frequency error is
-/// 1.5 × ½Δω²/ω² plus the supports' remaining compliance (k_mesh/k_support ≈ 1e-4); the
-/// first-order corrected estimate must be the closer one.
+/// 1.5 × ½Δω²/ω² plus the supports' remaining compliance (k_mesh/k_support ≈ 1e-4). The
+/// first-order corrected estimate ω²(1 + Δω²/ω²) must be within the second-order term,
+/// ~(Δω²/ω²)²/8 ≈ 1e-3 in frequency for Δω²/ω² ≈ 0.084, twice that as the bound.
 #[test]
 fn mesh_mode_on_rigid_supports_is_the_classical_estimate() {
     for fidelity in [Fidelity::Iso, Fidelity::Hybrid] {
         let model = rigid_supports(fidelity);
-        // The middle of single-tooth contact and the pitch point (double contact for FZG C? the
-        // pitch point is in single contact for εα < 2).
-        for angle in [0.0, 0.02] {
+        // The pitch point (single contact) and 5 mm of roll from it (double contact).
+        for angle in [0.0, 0.15] {
             let modes = linear_modes(&model, LOAD, Linearisation::AtAngle(angle)).unwrap();
             let mesh_mode = &modes.modes[modes.mesh_mode];
             let mut evaluation = MeshEvaluation::default();
             model.static_equilibrium(angle, 0.0, LOAD, None, &mut evaluation).unwrap();
             let k_mesh = evaluation.mesh_stiffness;
+            eprintln!(
+                "{fidelity:?} {angle}: {} pairs, {k_mesh:e} N/m, {} vs {}",
+                evaluation.pairs_in_contact,
+                mesh_mode.frequency,
+                (k_mesh
+                    / (model.pinion.polar_inertia * model.wheel.polar_inertia
+                        / (model.pinion.polar_inertia * model.base_radius[1].powi(2)
+                            + model.wheel.polar_inertia * model.base_radius[0].powi(2))))
+                .sqrt()
+                    / TAU
+            );
             let (jp, jw) = (model.pinion.polar_inertia, model.wheel.polar_inertia);
             let [rp, rw] = model.base_radius;
             let m_eq = jp * jw / (jp * rw * rw + jw * rp * rp);
@@ -100,12 +111,8 @@ fn mesh_mode_on_rigid_supports_is_the_classical_estimate() {
                 / (k_mesh / m_eq);
             let corrected = classical * (1.0 + shift).sqrt();
             let error = mesh_mode.frequency / classical - 1.0;
-            eprintln!(
-                "{fidelity:?} {angle}: mesh mode {} Hz (share {}), classical {classical} Hz, corrected {corrected}, shift {shift}, asym {}",
-                mesh_mode.frequency, mesh_mode.mesh_energy_fraction, modes.asymmetry
-            );
             assert!(error.abs() <= 1.5 * 0.5 * shift + 1e-3, "{error}");
-            assert!((mesh_mode.frequency / corrected - 1.0).abs() < error.abs());
+            assert!((mesh_mode.frequency / corrected - 1.0).abs() < 2.0 * shift * shift / 8.0 + 1e-4);
             assert!(mesh_mode.mesh_energy_fraction > 0.5);
         }
     }
@@ -127,5 +134,4 @@ fn default_modes_are_consistent() {
             assert!((product - if a == b { 1.0 } else { 0.0 }).abs() < 1e-9);
         }
     }
-    eprintln!("{:?}", modes.modes.iter().map(|m| m.frequency).collect::<Vec<_>>());
 }

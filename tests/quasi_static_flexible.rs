@@ -69,7 +69,6 @@ fn stiff_supports_give_the_rigid_transmission_error() {
     let (rigid, flexible, angles) = both(&config, &model, PINION_TORQUE, &rolls);
     for ((r, f), &angle) in rigid.iter().zip(&flexible).zip(&angles) {
         let (compliance, force) = line_of_action_compliance(&model, angle, PINION_TORQUE);
-        eprintln!("stiff: rigid {r:e} flexible {f:e} diff {:e} bound {:e}", f - r, compliance * force);
         assert!((f - r).abs() < 1.5 * compliance * force + 1e-10, "rigid {r} m, flexible {f} m");
     }
 }
@@ -136,10 +135,6 @@ fn default_supports_add_their_compliance_along_the_line_of_action() {
             * e)[0];
         let delta_force = 2.0 * step * force;
         let measured = ((flexible_high[i] - rigid_high[i]) - (flexible_low[i] - rigid_low[i])) / delta_force;
-        eprintln!(
-            "angle {angle}: support share {:e} m, compliance {compliance:e} measured {measured:e} force {force}",
-            flexible[i] - rigid[i]
-        );
         assert!((measured / compliance - 1.0).abs() < 0.01, "{measured:e} vs {compliance:e} m/N");
         // Absolute: the bearings' static displacements under their lever-rule shares (clearance
         // and Hertz secant), each gear centre ahead of its nodes by its load over the bending.
@@ -159,7 +154,6 @@ fn default_supports_add_their_compliance_along_the_line_of_action() {
             (weighted + load) / total
         };
         let estimate = e.dot(&(centre(PINION_X, on_pinion) - centre(WHEEL_X, -on_pinion)));
-        eprintln!("absolute: measured {:e} estimate {estimate:e}", flexible[i] - rigid[i]);
         assert!(((flexible[i] - rigid[i]) / estimate - 1.0).abs() < 0.01);
         assert!(flexible[i] - rigid[i] > compliance * force);
     }
