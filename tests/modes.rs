@@ -90,17 +90,6 @@ fn mesh_mode_on_rigid_supports_is_the_classical_estimate() {
             let mut evaluation = MeshEvaluation::default();
             model.static_equilibrium(angle, 0.0, LOAD, None, &mut evaluation).unwrap();
             let k_mesh = evaluation.mesh_stiffness;
-            eprintln!(
-                "{fidelity:?} {angle}: {} pairs, {k_mesh:e} N/m, {} vs {}",
-                evaluation.pairs_in_contact,
-                mesh_mode.frequency,
-                (k_mesh
-                    / (model.pinion.polar_inertia * model.wheel.polar_inertia
-                        / (model.pinion.polar_inertia * model.base_radius[1].powi(2)
-                            + model.wheel.polar_inertia * model.base_radius[0].powi(2))))
-                .sqrt()
-                    / TAU
-            );
             let (jp, jw) = (model.pinion.polar_inertia, model.wheel.polar_inertia);
             let [rp, rw] = model.base_radius;
             let m_eq = jp * jw / (jp * rw * rw + jw * rp * rp);
