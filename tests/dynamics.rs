@@ -55,6 +55,67 @@ fn sweeping_up_and_down_gives_different_branches() {
     assert!(!jumps.is_empty(), "no speed with two branches: up {up:?} down {down:?}");
 }
 
+/// Runs `geardyn` in `folder` and returns its one JSON object.
+fn geardyn_json(folder: &std::path::Path, args: &[&str]) -> serde_json::Value {
+    let output = Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args(args)
+        .args(["--json", "--quiet", "--out", "."])
+        .current_dir(folder)
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{args:?}: {}", String::from_utf8_lossy(&output.stderr));
+    serde_json::from_slice(&output.stdout).unwrap()
+}
+
+/// A speed sweep's resonance peak sits at the linearised mesh mode (MODEL.md §8): the mode with
+/// the largest share of its strain energy in the mesh, of the transmission linearised with the
+/// mesh stiffness averaged over the cycle (`geardyn modes --average`), is excited when the mesh
+/// frequency z_p·n_p reaches it. A mesh damping ratio of 0.15 keeps the teeth in contact
+/// through the resonance (no softening jump); the peak of the RMS TE then lies within
+/// ±2.3 % of the natural frequency (√(1 − 2ζ²) for the displacement peak), the 500 rpm grid adds
+/// ±0.8 %: 3 %.
+#[test]
+fn sweep_resonance_sits_at_the_linearised_mesh_mode() {
+    let folder = tempfile::tempdir().unwrap();
+    std::fs::write(folder.path().join("iso.toml"), "fidelity = \"iso\"\n[mesh]\ndamping_ratio = 0.15\n")
+        .unwrap();
+    let modes =
+        geardyn_json(folder.path(), &["modes", "--config", "iso.toml", "--torque", "300", "--average", "24"]);
+    let mesh_mode = modes["mesh_mode_hz"].as_f64().unwrap();
+    let sweep = geardyn_json(
+        folder.path(),
+        &[
+            "sweep",
+            "--config",
+            "iso.toml",
+            "--speed",
+            "28000:36000:17",
+            "--torque",
+            "300",
+            "--settle-cycles",
+            "300",
+            "--cycles",
+            "50",
+        ],
+    );
+    let points = sweep["points"].as_array().unwrap();
+    let peak = points
+        .iter()
+        .max_by(|a, b| a["te_rms_m"].as_f64().unwrap().total_cmp(&b["te_rms_m"].as_f64().unwrap()))
+        .unwrap();
+    assert!(points.iter().all(|p| p["contact_loss_fraction"].as_f64().unwrap() == 0.0));
+    let peak_frequency = 16.0 * peak["pinion_speed_rpm"].as_f64().unwrap() / 60.0;
+    println!("resonance at {peak_frequency} Hz of mesh frequency, linearised mesh mode {mesh_mode} Hz");
+    assert!(
+        (peak_frequency / mesh_mode - 1.0).abs() < 0.03,
+        "peak {peak_frequency} Hz, mesh mode {mesh_mode} Hz"
+    );
+    // A peak, not the end of the range.
+    let first = points.first().unwrap()["te_rms_m"].as_f64().unwrap();
+    let last = points.last().unwrap()["te_rms_m"].as_f64().unwrap();
+    assert!(peak["te_rms_m"].as_f64().unwrap() > 1.1 * first.max(last));
+}
+
 /// The bearing force spectrum at 1500 rpm shows the mesh frequency z_p·n_p (400 Hz) and the
 /// input bearings' varying-compliance frequency N_b·ω_c/2π (75.1 Hz, MODEL.md §6; the balls
 /// passing the load line change the support stiffness): local maxima standing out of the
