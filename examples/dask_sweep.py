@@ -71,13 +71,15 @@ def simulate_case(fmu: str, case: Case, settings: Settings = Settings()) -> dict
             "load_torque": case.load_torque_n_m,
             "pinion.tip_relief.amount": case.tip_relief_m,
         },
-        output=["transmission_error"],
+        output=["transmission_error", "mesh_force"],
     )
     time = result["time"]
-    te = np.asarray(result["transmission_error"], dtype=float)[time >= settings.settle_fraction * settings.stop_time_s]
+    settled = time >= settings.settle_fraction * settings.stop_time_s
+    te = np.asarray(result["transmission_error"], dtype=float)[settled]
     mean = float(np.mean(te))
     return {
         **asdict(case),
+        "mean_mesh_force_n": float(np.mean(np.asarray(result["mesh_force"], dtype=float)[settled])),
         "mean_transmission_error_m": mean,
         "te_rms_m": float(np.sqrt(np.mean((te - mean) ** 2))),
         "te_peak_to_peak_m": float(np.max(te) - np.min(te)),

@@ -36,7 +36,8 @@ fn main() {
         for (index, (_, fidelity)) in rungs.iter().enumerate() {
             let config = Config { fidelity: *fidelity, ..config.clone() };
             let begin = Instant::now();
-            let mut simulation = Simulation::new(&config, 0.0, inputs).expect("the default configuration runs");
+            let mut simulation =
+                Simulation::new(&config, 0.0, inputs).expect("the default configuration runs");
             let build = begin.elapsed().as_secs_f64();
             let steps = (SIMULATED_TIME / COMMUNICATION_STEP).round() as usize;
             let begin = Instant::now();

@@ -45,17 +45,20 @@ def test_the_cluster_gives_the_local_numbers_to_the_bit(results):
     assert all(r["settled_samples"] == 301 for r in local)
 
 
-def test_mean_te_follows_the_load(results):
-    """Below contact loss the mesh is a spring: the mean TE is F/k̄, proportional to the torque
-    (doubling it doubles the mean TE, to within the few per cent that the tangent stiffness's
-    change with load and the friction torque make)."""
+def test_mean_mesh_force_follows_the_load(results):
+    """The mean mesh force carries the load: F̄·r_b2 plus the friction torque is T_L, so doubling
+    the torque doubles F̄ (the friction share, μ·ρ/r_b2 ≤ 4 %, changes little with the load: 3 %).
+    The mean TE is not proportional: the bearings' clearance and Hertz law make the supports'
+    share of it non-linear."""
     cases, local, _, _ = results
     by_case = {(c.input_speed_rad_per_s, c.load_torque_n_m, c.tip_relief_m): r for c, r in zip(cases, local)}
     for speed in SPEEDS:
         for relief in RELIEFS:
-            light = by_case[(speed, 150.0, relief)]["mean_transmission_error_m"]
-            heavy = by_case[(speed, 300.0, relief)]["mean_transmission_error_m"]
-            assert heavy / light == pytest.approx(2.0, rel=0.1), (speed, relief, light, heavy)
+            light = by_case[(speed, 150.0, relief)]
+            heavy = by_case[(speed, 300.0, relief)]
+            ratio = heavy["mean_mesh_force_n"] / light["mean_mesh_force_n"]
+            assert ratio == pytest.approx(2.0, rel=0.03), (speed, relief, light, heavy)
+            assert heavy["mean_transmission_error_m"] > light["mean_transmission_error_m"] > 0
 
 
 def _fidelity(fmu_path) -> str:

@@ -265,8 +265,8 @@ fn steady_state_power_balance() {
 }
 
 /// The FMU's sub-stepping (FMU.md): the state at a time does not depend on the communication
-/// points on the way beyond the integrator's tolerance: 1 nm locally, a few nm of global error
-/// after the ~400 steps to 10 ms.
+/// points on the way beyond the integrator's tolerance: 0.1 nm locally, under 1 nm of global
+/// error after the ~400 steps to 10 ms.
 #[test]
 fn communication_step_does_not_change_the_result() {
     for fidelity in RUNGS {
@@ -285,7 +285,24 @@ fn communication_step_does_not_change_the_result() {
         for out in &results[1..] {
             let difference = (out.transmission_error - results[0].transmission_error).abs();
             println!("{fidelity:?}: TE difference {difference:e} m");
-            assert!(difference < 5e-9, "{fidelity:?}: {difference}");
+            assert!(difference < 1e-9, "{fidelity:?}: {difference}");
+        }
+    }
+}
+
+/// Without load (the state of an FMU initialised before its inputs are set) every rung starts
+/// at its equilibrium: the teeth touch without force, the bearing nodes rest in their
+/// clearance, and nothing moves.
+#[test]
+fn starts_without_load() {
+    for fidelity in RUNGS {
+        let config = Config { fidelity, ..Config::default() };
+        for speed in [0.0, 157.0] {
+            let mut simulation = Simulation::new(&config, 0.0, Inputs::constant(speed, 0.0)).unwrap();
+            let out = simulation.outputs();
+            assert!(out.mesh_force.abs() < 1.0, "{fidelity:?} {out:?}");
+            assert!(out.bearing_forces.iter().flatten().all(|f| f.abs() < 1.0), "{fidelity:?} {out:?}");
+            simulation.advance_to(1e-3).unwrap();
         }
     }
 }

@@ -29,7 +29,9 @@ impl BallBearing {
         cage_angle: f64,
     ) -> Result<Vector2<f64>, BearingError> {
         let magnitude = load.norm();
-        if magnitude == 0.0 {
+        // Below a micronewton (the round-off of a balance of kilonewtons) the node rests
+        // anywhere inside its clearance: at the centre.
+        if magnitude < 1e-6 {
             return Ok(Vector2::zeros());
         }
         let objective = |x: Vector2<f64>| self.potential_energy(x, cage_angle) - load.dot(&x);

@@ -197,9 +197,12 @@ impl Default for FeConfig {
 impl Default for SolverConfig {
     fn default() -> Self {
         SolverConfig {
-            relative_tolerance: 1e-6,
-            // 1 nm: three orders below the micrometre transmission errors.
-            absolute_tolerance: 1e-9,
+            // 1e-7 and 0.1 nm: the hybrid rung's sharp pair entries excite the stiff support
+            // modes, and at 1e-6 / 1 nm the step pattern (the communication points) changed the
+            // mesh force by 7 N of 6 kN (40 nm of compression); here by 1.5 N, at 6 % more cost
+            // (the steps are mostly held to the maximum step, below).
+            relative_tolerance: 1e-7,
+            absolute_tolerance: 1e-10,
             // ≥ 100 steps per mesh period (MODEL.md §7).
             max_step_mesh_fraction: 0.01,
             start_at_equilibrium: true,

@@ -432,14 +432,17 @@ impl HybridMesh {
             // rigid cylinder and a plane holds for teeth approaching through the oil; in a
             // loaded EHL conjunction it overestimates the damping many times (with the EHL film
             // it gives ζ ≈ 1.3 per pair here, where lubricated gear meshes measure 0.03–0.17).
-            // So loaded pairs share the mesh damping of the ladder's ratio ζ by their load, and
-            // the squeeze film of approaching pairs is capped at that damping.
+            // So loaded pairs share the mesh damping of the ladder's ratio ζ by their load (a
+            // pair entering beside loaded ones starts at zero: no jump in the force), and the
+            // squeeze film acts on approaching pairs while no pair carries load (contact loss),
+            // capped at that damping: it cushions the impact and meets the loaded pair's
+            // damping continuously when the gap closes.
             let mut squeeze = 0.0;
             if force > 0.0 {
                 // A separating loaded film cavitates: no more suction than the load itself.
                 squeeze = (self.contact_damping * force / total_force * approach).max(-force);
                 in_contact += 1;
-            } else if approach > 0.0 && solution.gap[i] < oil.cutoff_gap {
+            } else if total_force == 0.0 && approach > 0.0 && solution.gap[i] < oil.cutoff_gap {
                 let film = solution.gap[i].max(0.0)
                     + oil.film_thickness(entrainment, g.equivalent_radius, 1e3, self.contact_modulus);
                 let reynolds =

@@ -140,6 +140,10 @@ pub struct Transmission {
     pub pinion_teeth: f64,
     pub normal_backlash: f64,
     pub gravity: bool,
+    /// ISO 6336-1 single-pair stiffness c′·b, N/m: the estimate of the deflection a load needs.
+    pub single_pair_stiffness: f64,
+    /// The module: a mesh deflection beyond it means the teeth pass through each other, m.
+    pub module: f64,
 }
 
 impl Transmission {
@@ -179,8 +183,10 @@ impl Transmission {
         let equivalent_mass = pinion.polar_inertia * wheel.polar_inertia
             / (pinion.polar_inertia * base_wheel * base_wheel
                 + wheel.polar_inertia * base_pinion * base_pinion);
+        let iso_mesh = LumpedMesh::new(config, &geometry, equivalent_mass)?;
+        let single_pair_stiffness = iso_mesh.single_pair_stiffness();
         let mesh = match config.fidelity {
-            Fidelity::Iso => MeshModel::Lumped(LumpedMesh::new(config, &geometry, equivalent_mass)?),
+            Fidelity::Iso => MeshModel::Lumped(iso_mesh),
             Fidelity::Hybrid | Fidelity::Tabulated => {
                 let compliance = match compliance {
                     Some(tables) if tables.matches(config) => {
@@ -193,7 +199,7 @@ impl Transmission {
                 if config.fidelity == Fidelity::Hybrid {
                     // Loaded pairs are damped as the iso rung's mesh (contact/mesh.rs).
                     let mut hybrid = hybrid;
-                    hybrid.contact_damping = LumpedMesh::new(config, &geometry, equivalent_mass)?.damping();
+                    hybrid.contact_damping = iso_mesh.damping();
                     MeshModel::Hybrid(Box::new(hybrid))
                 } else {
                     // The hybrid mesh's quasi-static response over angle × torque, tabulated.
@@ -216,6 +222,8 @@ impl Transmission {
             pinion_teeth: f64::from(config.pinion.teeth),
             normal_backlash: relations.normal_backlash,
             gravity: config.gravity,
+            single_pair_stiffness,
+            module: config.module,
         })
     }
 
@@ -398,6 +406,11 @@ impl Transmission {
         guess: Option<&Coordinates>,
         mesh: &mut MeshEvaluation,
     ) -> Result<Equilibrium, StaticError> {
+        // A load the teeth cannot carry: its deflection on one pair exceeds a module.
+        let deflection = load_torque.abs() / self.base_radius[1] / self.single_pair_stiffness;
+        if deflection > self.module {
+            return Err(StaticError::Overload { load_torque, deflection, module: self.module });
+        }
         let mut v = [0.0; DOF];
         v[PINION_ANGLE] = input_speed;
         v[WHEEL_ANGLE] = self.wheel_speed(input_speed);
@@ -568,6 +581,12 @@ pub enum StaticError {
     Contact(#[from] SolveError),
     #[error("{0}")]
     Bearing(String),
+    #[error(
+        "the load torque {load_torque} N·m needs a mesh deflection (transmission_error) of about \
+         {deflection:.3e} m on one pair, beyond one module ({module} m): the teeth would pass \
+         through each other, the load is far beyond what the model describes"
+    )]
+    Overload { load_torque: f64, deflection: f64, module: f64 },
     #[error("the static stiffness is singular at pinion angle {pinion_angle} rad")]
     Singular { pinion_angle: f64 },
     #[error("no static equilibrium at pinion angle {pinion_angle} rad (residual {residual} N)")]
