@@ -10,7 +10,7 @@ use geardyn::transmission::{Forces, Inputs, Simulation, Transmission};
 use std::hint::black_box;
 
 fn benchmarks(c: &mut Criterion) {
-    for fidelity in [Fidelity::Iso, Fidelity::Hybrid] {
+    for fidelity in [Fidelity::Iso, Fidelity::Tabulated, Fidelity::Hybrid] {
         let name = format!("{fidelity:?}").to_lowercase();
         let config = Config { fidelity, ..Config::default() };
         let speed = config.operating_point.input_speed;
