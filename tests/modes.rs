@@ -2,8 +2,9 @@
 //! on the output shaft against a heavy wheel, and the classical mesh mode √(k_mesh/m_eq)/(2π)
 //! of the gear pair on rigid supports.
 
+mod common;
+
 use geardyn::analysis::modes::{Linearisation, linear_modes};
-use geardyn::bearing::BallBearing;
 use geardyn::config::{Config, Fidelity};
 use geardyn::contact::MeshEvaluation;
 use geardyn::transmission::Transmission;
@@ -46,27 +47,13 @@ fn hub_mode_tends_to_the_shaft_on_a_fixed_wheel() {
     }
 }
 
-/// Supports made rigid: no clearance, a Hertz constant 10⁶ times the catalogue bearing's
+/// Supports made rigid (`common::stiffen_supports`).
 /// (10⁴ times its tangent stiffness, K ∝ K_b^(2/3)), shafts 10⁴ times stiffer in bending; the
 /// torsion of the shafts is kept.
 fn rigid_supports(fidelity: Fidelity) -> Transmission {
     let config = Config { fidelity, ..Config::default() };
     let mut model = Transmission::new(&config, Path::new("."), None).unwrap();
-    // Beyond the configuration's range of K_b: the bearings are replaced on the built model.
-    for bearing in &mut model.bearings {
-        *bearing = BallBearing::new(
-            bearing.balls(),
-            0.0,
-            1e6 * bearing.hertz_constant(),
-            bearing.damping(),
-            bearing.cage_speed(1.0),
-        )
-        .unwrap();
-    }
-    for shaft in [&mut model.input_shaft, &mut model.output_shaft] {
-        shaft.bending.leg_a.stiffness *= 1e4;
-        shaft.bending.leg_b.stiffness *= 1e4;
-    }
+    common::stiffen_supports(&mut model);
     model
 }
 

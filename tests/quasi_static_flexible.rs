@@ -2,8 +2,9 @@
 //! with rigid supports: stiff supports give the rigid TE, the default supports add their
 //! compliance along the line of action (series springs: bending legs and bearings, lever rule).
 
+mod common;
+
 use geardyn::analysis::{flexible_mesh_cycle, mesh_cycle};
-use geardyn::bearing::BallBearing;
 use geardyn::config::{Config, Fidelity};
 use geardyn::contact::{HybridMesh, MeshEvaluation};
 use geardyn::transmission::Transmission;
@@ -50,21 +51,7 @@ fn pitch_rolls(config: &Config) -> Vec<f64> {
 fn stiff_supports_give_the_rigid_transmission_error() {
     let config = hybrid();
     let mut model = Transmission::new(&config, Path::new("."), None).unwrap();
-    // Beyond the configuration's range of K_b: the bearings are replaced on the built model.
-    for bearing in &mut model.bearings {
-        *bearing = BallBearing::new(
-            bearing.balls(),
-            0.0,
-            1e6 * bearing.hertz_constant(),
-            bearing.damping(),
-            bearing.cage_speed(1.0),
-        )
-        .unwrap();
-    }
-    for shaft in [&mut model.input_shaft, &mut model.output_shaft] {
-        shaft.bending.leg_a.stiffness *= 1e4;
-        shaft.bending.leg_b.stiffness *= 1e4;
-    }
+    common::stiffen_supports(&mut model);
     let rolls = pitch_rolls(&config);
     let (rigid, flexible, angles) = both(&config, &model, PINION_TORQUE, &rolls);
     for ((r, f), &angle) in rigid.iter().zip(&flexible).zip(&angles) {

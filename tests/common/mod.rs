@@ -1,0 +1,25 @@
+//! Helpers shared by the integration tests.
+
+use geardyn::bearing::BallBearing;
+use geardyn::transmission::Transmission;
+
+/// Makes the supports of a built model practically rigid: bearings without clearance and
+/// 10⁶ times the Hertz constant (10⁴ times the tangent stiffness, K ∝ K_b^(2/3)), shafts 10⁴
+/// times stiffer in bending; the torsion of the shafts is kept. Beyond the configuration's
+/// range of K_b, so the bearings are replaced on the built model.
+pub fn stiffen_supports(model: &mut Transmission) {
+    for bearing in &mut model.bearings {
+        *bearing = BallBearing::new(
+            bearing.balls(),
+            0.0,
+            1e6 * bearing.hertz_constant(),
+            bearing.damping(),
+            bearing.cage_speed(1.0),
+        )
+        .unwrap();
+    }
+    for shaft in [&mut model.input_shaft, &mut model.output_shaft] {
+        shaft.bending.leg_a.stiffness *= 1e4;
+        shaft.bending.leg_b.stiffness *= 1e4;
+    }
+}
