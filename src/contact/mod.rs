@@ -38,4 +38,6 @@ mod static_equilibrium_tests;
 #[cfg(test)]
 mod tabulated_tests;
 #[cfg(test)]
+mod test_fixtures;
+#[cfg(test)]
 mod tests;

@@ -3,16 +3,11 @@
 //! relief; the coast side as the mirror image of the drive side.
 
 use super::static_equilibrium::*;
+use super::test_fixtures::{deviations, relieved_constant_stiffness};
 use crate::config::{Config, ReliefExtent, ReliefShape};
 use crate::contact::{HybridMesh, PairCompliance, Side};
-use crate::geometry::{GearDeviations, GearRole, PairGeometry};
-use std::path::Path;
+use crate::geometry::PairGeometry;
 use std::sync::OnceLock;
-
-fn deviations(config: &Config, pair: &PairGeometry) -> [GearDeviations; 2] {
-    [GearRole::Pinion, GearRole::Wheel]
-        .map(|role| GearDeviations::from_config(config, pair, role, Path::new(".")).unwrap())
-}
 
 /// Uniform pinion roll lengths over one base pitch from the start of contact.
 fn cycle(pair: &PairGeometry, samples: usize) -> Vec<f64> {
@@ -25,18 +20,7 @@ fn cycle(pair: &PairGeometry, samples: usize) -> Vec<f64> {
 /// (ε_α − 1)·p_b long): TE_pp = |C_a − W/k|/2.
 #[test]
 fn exact_load_sharing_law_with_constant_pair_stiffness() {
-    let mut config = Config::default();
-    for gear in [&mut config.pinion, &mut config.wheel] {
-        gear.tip_rounding_radius = 0.0;
-        gear.tip_relief.amount = 10e-6;
-        gear.tip_relief.shape = ReliefShape::Linear;
-        gear.tip_relief.extent = ReliefExtent::Long;
-    }
-    let pair = PairGeometry::from_config(&config).unwrap();
-    let k = 80e6;
-    let mesh =
-        HybridMesh::new(&config, &pair, deviations(&config, &pair), PairCompliance::ConstantPairStiffness(k))
-            .unwrap();
+    let (_, pair, mesh) = relieved_constant_stiffness(10e-6, true);
     let mut rolls = cycle(&pair, 240);
     // The middle of the double-contact zone A…B, where TE peaks at light load.
     let path = &pair.sharp_tip;

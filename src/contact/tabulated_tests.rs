@@ -6,17 +6,13 @@ use super::Side;
 use super::lumped::{GearPairState, LumpedMesh};
 use super::static_equilibrium::equilibrium;
 use super::tabulated::{MeshTable, NODES_PER_CYCLE};
+use super::test_fixtures::{deviations, relieved_constant_stiffness};
 use super::{HybridMesh, MeshEvaluation, PairCompliance};
-use crate::config::{Config, ReliefExtent, ReliefShape};
-use crate::geometry::{GearDeviations, GearRole, PairGeometry};
+use crate::config::Config;
+use crate::geometry::PairGeometry;
 use std::path::Path;
 use std::sync::OnceLock;
 use std::time::Instant;
-
-fn deviations(config: &Config, pair: &PairGeometry) -> [GearDeviations; 2] {
-    [GearRole::Pinion, GearRole::Wheel]
-        .map(|role| GearDeviations::from_config(config, pair, role, Path::new(".")).unwrap())
-}
 
 /// The default pair's hybrid mesh (FE tables computed once for this file).
 fn default_mesh() -> &'static (Config, PairGeometry, HybridMesh) {
@@ -145,18 +141,8 @@ fn between_the_nodes_the_spline_converges() {
 /// and beyond them, at any angle of that zone.
 #[test]
 fn constant_pair_stiffness_gives_the_exact_load_sharing_law() {
-    let mut config = Config::default();
-    for gear in [&mut config.pinion, &mut config.wheel] {
-        gear.tip_rounding_radius = 0.0;
-        gear.tip_relief.amount = 10e-6;
-        gear.tip_relief.shape = ReliefShape::Linear;
-        gear.tip_relief.extent = ReliefExtent::Long;
-    }
-    let pair = PairGeometry::from_config(&config).unwrap();
+    let (_, pair, mesh) = relieved_constant_stiffness(10e-6, true);
     let k = 80e6;
-    let mesh =
-        HybridMesh::new(&config, &pair, deviations(&config, &pair), PairCompliance::ConstantPairStiffness(k))
-            .unwrap();
     let r_bp = pair.relations.base_radius[0];
     let loads = [400.0, 800.0, 1200.0, 1600.0];
     let torques: Vec<f64> = loads.iter().map(|w| w * r_bp).collect();
@@ -217,17 +203,7 @@ fn constant_pair_stiffness_gives_the_exact_load_sharing_law() {
 /// relief is taken up (c_0 > 0 there: the pair must deflect by the relief first).
 #[test]
 fn no_force_before_contact_and_in_the_backlash() {
-    let mut config = Config::default();
-    for gear in [&mut config.pinion, &mut config.wheel] {
-        gear.tip_relief.amount = 15e-6;
-        gear.tip_relief.shape = ReliefShape::Linear;
-        gear.tip_relief.extent = ReliefExtent::Long;
-    }
-    let pair = PairGeometry::from_config(&config).unwrap();
-    let k = 80e6;
-    let mesh =
-        HybridMesh::new(&config, &pair, deviations(&config, &pair), PairCompliance::ConstantPairStiffness(k))
-            .unwrap();
+    let (config, pair, mesh) = relieved_constant_stiffness(15e-6, false);
     let table = MeshTable::from_config(&config, &mesh).unwrap();
     let lumped = LumpedMesh::tabulated(&config, &pair, 0.2, table.clone()).unwrap();
     let r = pair.relations.base_radius;
