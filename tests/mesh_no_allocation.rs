@@ -1,19 +1,29 @@
 //! One hybrid mesh evaluation allocates nothing (the hot path of every right-hand side):
-//! counted with a global allocator wrapper.
+//! counted with a global allocator wrapper, per thread (the tests of this file run in
+//! parallel, and one test's setup must not count in another's loop).
 
 use geardyn::analysis::equilibrium;
 use geardyn::config::Config;
 use geardyn::contact::{HybridMesh, MeshEvaluation, MeshState};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // A const-initialised Cell: reading and bumping it allocates nothing itself.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Allocations made by the calling thread so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // `try_with`: the thread-local may already be gone while a thread shuts down.
+        let _ = ALLOCATIONS.try_with(|count| count.set(count.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -33,7 +43,7 @@ fn a_mesh_evaluation_does_not_allocate() {
     let angle = -0.2;
     let point = equilibrium(&mesh, angle, 200.0, 20e-6, &mut evaluation).unwrap();
     let mut state = MeshState::default();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     // Over part of a mesh cycle at speed: pairs enter and leave, the solve changes sets.
     for step in 0..400 {
         let turn = angle + 1e-3 * f64::from(step);
@@ -43,7 +53,7 @@ fn a_mesh_evaluation_does_not_allocate() {
         state.velocities[5] = 157.0 * r_bp / r_bw;
         mesh.evaluate(&state, &mut evaluation).unwrap();
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0, "allocations during 400 evaluations");
 }
 
@@ -62,7 +72,7 @@ fn a_tabulated_mesh_evaluation_does_not_allocate() {
     let backlash = pair.relations.normal_backlash;
     let mut evaluation = MeshEvaluation::default();
     let mut state = MeshState::default();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for step in 0..1200 {
         let turn = -0.2 + 1e-3 * f64::from(step);
         // Drive contact, the backlash and coast contact in turn.
@@ -73,6 +83,6 @@ fn a_tabulated_mesh_evaluation_does_not_allocate() {
         state.velocities[5] = 157.0 * r_bp / r_bw;
         lumped.evaluate(&state, &mut evaluation);
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0, "allocations during 1200 evaluations");
 }
