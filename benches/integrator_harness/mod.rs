@@ -563,7 +563,7 @@ use geardyn::contact::{MeshEvaluation, SolveError};
 use geardyn::fe::PairComplianceTables;
 use geardyn::transmission::Forces;
 use geardyn::transmission::Transmission;
-use geardyn::transmission::model::{DOF, MOTOR_ANGLE, STATES, coordinate};
+use geardyn::transmission::model::{STATES, coordinate};
 
 /// The transmission at constant inputs, as the Simulation drives it (its `Driven`). The mesh
 /// evaluation carries the contact solve's warm start from one evaluation to the next (hence
@@ -594,32 +594,12 @@ impl OdeSystem<STATES> for DrivenTransmission {
     }
 }
 
-/// The Simulation's per-state tolerance pattern with rtol = 1 and a length atol of 1 m:
-/// copied from `fn tolerances` in src/transmission/simulation.rs (private there; keep the two
-/// in step). Positions get the length, angles the length at their base radius, rates those
-/// times 2π·5 kHz; no relative part on the absolute angles (MODEL.md §7).
+/// The Simulation's per-state tolerance pattern (`geardyn::transmission::tolerances`) for a
+/// length atol of 1 m: positions get the length, angles the length at their base radius, rates
+/// those times 2π·5 kHz; no relative part on the absolute angles (MODEL.md §7).
 pub fn simulation_tolerance_pattern(model: &Transmission) -> ([f64; STATES], [bool; STATES]) {
-    use coordinate::*;
-    const RATE_TOLERANCE_FREQUENCY: f64 = std::f64::consts::TAU * 5e3;
-    let mut relative_applies = [true; STATES];
-    let mut scale = [1.0; STATES];
-    for (angle, radius) in [
-        (PINION_ANGLE, model.base_radius[0]),
-        (WHEEL_ANGLE, model.base_radius[1]),
-        (HUB_ANGLE, model.base_radius[1]),
-    ] {
-        relative_applies[angle] = false;
-        scale[angle] = 1.0 / radius;
-    }
-    relative_applies[MOTOR_ANGLE] = false;
-    scale[MOTOR_ANGLE] = 1.0 / model.base_radius[0];
-    let mut absolute = [0.0; STATES];
-    for i in 0..DOF {
-        absolute[i] = scale[i];
-        absolute[DOF + i] = scale[i] * RATE_TOLERANCE_FREQUENCY;
-    }
-    absolute[MOTOR_ANGLE] = scale[MOTOR_ANGLE];
-    (absolute, relative_applies)
+    let unit = geardyn::transmission::tolerances(model, 0.0, 1.0);
+    (unit.absolute, unit.relative_applies)
 }
 
 /// The FE compliance tables of `config`, computed once for the tabulated and hybrid rungs.

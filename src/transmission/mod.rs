@@ -8,4 +8,4 @@ mod simulation;
 
 pub use bodies::GearBody;
 pub use model::{Drive, Equilibrium, Forces, MeshModel, ModelError, StaticError, Transmission};
-pub use simulation::{Inputs, Outputs, Simulation, SimulationError, SimulationState};
+pub use simulation::{Inputs, Outputs, Simulation, SimulationError, SimulationState, tolerances};

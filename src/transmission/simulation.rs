@@ -336,7 +336,7 @@ const RATE_TOLERANCE_FREQUENCY: f64 = std::f64::consts::TAU * 5e3;
 /// angles as that length at the base radius (the transmission error it makes), rates those
 /// times [`RATE_TOLERANCE_FREQUENCY`]. Absolute angles get no relative part (they grow
 /// without bound).
-fn tolerances(model: &Transmission, relative: f64, absolute: f64) -> Tolerances<STATES> {
+pub fn tolerances(model: &Transmission, relative: f64, absolute: f64) -> Tolerances<STATES> {
     use coordinate::*;
     let mut relative_applies = [true; STATES];
     let mut scale = [absolute; STATES];
